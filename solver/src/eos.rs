@@ -1,0 +1,134 @@
+//! Equation of state per phase, Zhang et al. 2022 Eq. 8 (Tait form after Vergnaud et al. 2022):
+//! p = p_r ((ρ/ρ0)^γ − 1) + p0.
+//!
+//! Units: p, p_r, p0 in Pa; ρ, ρ0 in kg/m³; sound speed in m/s.
+
+use crate::case::Phase;
+
+/// The EOS of one phase, with its constants pre-computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tait {
+    /// Reference density ρ0, kg/m³.
+    pub rho0: f64,
+    /// Reference pressure p_r, Pa.
+    pub p_r: f64,
+    /// Exponent γ.
+    pub gamma: f64,
+    /// Background pressure p0, Pa.
+    pub p0: f64,
+}
+
+/// Smallest value of (p − p0)/p_r + 1 that [`Tait::density`] accepts; lower pressures are
+/// clamped (a wall's extrapolated pressure can be far below any state the fluid reaches).
+pub const MIN_RELATIVE_STATE: f64 = 1e-3;
+
+impl Tait {
+    /// From a phase of a case file.
+    pub fn from_phase(p: &Phase) -> Self {
+        Tait {
+            rho0: p.rho0,
+            p_r: p.eos.p_r,
+            gamma: p.eos.gamma,
+            p0: p.eos.p0,
+        }
+    }
+
+    /// Pressure at density `rho`, Pa.
+    #[inline(always)]
+    pub fn pressure(&self, rho: f64) -> f64 {
+        self.p_r * ((rho / self.rho0).powf(self.gamma) - 1.0) + self.p0
+    }
+
+    /// Density at pressure `p` (inverse of Eq. 8), kg/m³; clamped at [`MIN_RELATIVE_STATE`].
+    #[inline(always)]
+    pub fn density(&self, p: f64) -> f64 {
+        let s = ((p - self.p0) / self.p_r + 1.0).max(MIN_RELATIVE_STATE);
+        self.rho0 * s.powf(1.0 / self.gamma)
+    }
+
+    /// Sound speed c = (dp/dρ)^(1/2) at density `rho`, m/s.
+    #[inline(always)]
+    pub fn sound_speed(&self, rho: f64) -> f64 {
+        (self.gamma * self.p_r / self.rho0 * (rho / self.rho0).powf(self.gamma - 1.0))
+            .max(0.0)
+            .sqrt()
+    }
+
+    /// Pressure at depth `d` below a free surface where p = p0, for a column of this fluid
+    /// under gravity `g` (m/s², magnitude), integrating dp/dz = −ρ(p) g exactly:
+    /// with P = (p − p0)/p_r + 1, P(d) = (1 + (1 − 1/γ) ρ0 g d / p_r)^(γ/(γ−1)).
+    pub fn hydrostatic_pressure(&self, g: f64, d: f64) -> f64 {
+        let k = 1.0 - 1.0 / self.gamma;
+        let base = 1.0 + k * self.rho0 * g * d / self.p_r;
+        let big_p = if (self.gamma - 1.0).abs() < 1e-12 {
+            // γ = 1: dP/dd = (ρ0 g / p_r) P gives P = exp(ρ0 g d / p_r).
+            (self.rho0 * g * d / self.p_r).exp()
+        } else {
+            base.max(MIN_RELATIVE_STATE).powf(1.0 / k)
+        };
+        self.p_r * (big_p - 1.0) + self.p0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn water() -> Tait {
+        Tait {
+            rho0: 1000.0,
+            p_r: 1000.0 * 20.0f64.powi(2) / 7.0,
+            gamma: 7.0,
+            p0: 0.0,
+        }
+    }
+
+    #[test]
+    fn density_inverts_pressure() {
+        let t = Tait {
+            p0: 3.92,
+            ..water()
+        };
+        for rho in [950.0, 1000.0, 1013.7, 1100.0] {
+            assert!((t.density(t.pressure(rho)) - rho).abs() < 1e-9 * rho);
+        }
+    }
+
+    #[test]
+    fn sound_speed_is_the_derivative() {
+        let t = water();
+        let rho = 1010.0;
+        let e = 1e-4;
+        let dp = (t.pressure(rho + e) - t.pressure(rho - e)) / (2.0 * e);
+        assert!((t.sound_speed(rho).powi(2) - dp).abs() < 1e-6 * dp);
+        assert!((t.sound_speed(1000.0) - 20.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn hydrostatic_pressure_solves_the_column() {
+        // Paper case A liquid: p_r = 1, γ = 7, strongly compressed at depth.
+        let t = Tait {
+            rho0: 1.0,
+            p_r: 1.0,
+            gamma: 7.0,
+            p0: 3.92,
+        };
+        let g = 9.81;
+        let n = 200_000;
+        let depth = 7.0;
+        let mut p = t.p0;
+        let dd = depth / n as f64;
+        for _ in 0..n {
+            // RK2 on dp/dd = ρ(p) g
+            let k1 = t.density(p) * g;
+            let k2 = t.density(p + 0.5 * dd * k1) * g;
+            p += dd * k2;
+        }
+        let exact = t.hydrostatic_pressure(g, depth);
+        assert!((p - exact).abs() < 1e-6 * exact, "{p} vs {exact}");
+        // Nearly incompressible water: ρ0 g d.
+        let w = water();
+        let p1 = w.hydrostatic_pressure(9.81, 0.5);
+        assert!((p1 - 1000.0 * 9.81 * 0.5).abs() < 0.01 * p1);
+    }
+}

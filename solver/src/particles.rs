@@ -1,0 +1,171 @@
+//! Particle storage: structure of arrays, all fluid phases in one store tagged by phase,
+//! wall particles in a store of their own.
+//!
+//! Units: positions m, velocities m/s, density kg/m³, mass kg, pressure Pa, h m.
+
+use nalgebra::Vector2;
+use rayon::prelude::*;
+
+/// 2D vector of f64.
+pub type V2 = Vector2<f64>;
+
+/// Symmetric 2x2 tensor stored as [xx, xy, yy].
+pub type Sym2 = [f64; 3];
+
+/// Fluid particles of every phase. Columns are kept in cell order: [`Fluid::permute`]
+/// reorders all of them together, and `id` keeps each particle's identity.
+#[derive(Debug, Clone, Default)]
+pub struct Fluid {
+    /// Stable identity: index in the initial set-up.
+    pub id: Vec<u32>,
+    /// Phase index into the case's phases.
+    pub phase: Vec<u8>,
+    /// Block index the particle started in (for labels such as 'lb' and 'ub').
+    pub block: Vec<u16>,
+    /// Position, m.
+    pub pos: Vec<V2>,
+    /// Velocity, m/s.
+    pub vel: Vec<V2>,
+    /// Density, kg/m³.
+    pub rho: Vec<f64>,
+    /// Mass, kg (per unit depth in 2D: kg/m).
+    pub mass: Vec<f64>,
+    /// Pressure from the EOS, Pa.
+    pub p: Vec<f64>,
+    /// Smoothing length, m.
+    pub h: Vec<f64>,
+    /// Acceleration, m/s².
+    pub acc: Vec<V2>,
+    /// Density rate dρ/dt, kg/(m³ s).
+    pub drho: Vec<f64>,
+    /// Strain-rate tensor of Eq. 5, 1/s (only with the zhang2022 viscosity).
+    pub strain: Vec<Sym2>,
+    /// Integrator state: velocity one step back (Verlet) or at the start of the step
+    /// (symplectic), m/s.
+    pub vel_prev: Vec<V2>,
+    /// Integrator state: density one step back (Verlet) or at the start of the step
+    /// (symplectic), kg/m³.
+    pub rho_prev: Vec<f64>,
+}
+
+impl Fluid {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// Whether the store is empty.
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Reorders every column so that new index k holds old index `perm[k]`.
+    pub fn permute(&mut self, perm: &[u32], scratch: &mut PermuteScratch) {
+        permute_col(&mut self.id, perm, &mut scratch.u32s);
+        permute_col(&mut self.phase, perm, &mut scratch.u8s);
+        permute_col(&mut self.block, perm, &mut scratch.u16s);
+        permute_col(&mut self.pos, perm, &mut scratch.v2s);
+        permute_col(&mut self.vel, perm, &mut scratch.v2s);
+        permute_col(&mut self.acc, perm, &mut scratch.v2s);
+        permute_col(&mut self.rho, perm, &mut scratch.f64s);
+        permute_col(&mut self.mass, perm, &mut scratch.f64s);
+        permute_col(&mut self.p, perm, &mut scratch.f64s);
+        permute_col(&mut self.h, perm, &mut scratch.f64s);
+        permute_col(&mut self.drho, perm, &mut scratch.f64s);
+        permute_col(&mut self.strain, perm, &mut scratch.sym2s);
+        permute_col(&mut self.vel_prev, perm, &mut scratch.v2s);
+        permute_col(&mut self.rho_prev, perm, &mut scratch.f64s);
+    }
+
+    /// Total linear momentum Σ m v, kg m/s.
+    pub fn momentum(&self) -> V2 {
+        self.mass
+            .iter()
+            .zip(&self.vel)
+            .fold(V2::zeros(), |acc, (m, v)| acc + *m * v)
+    }
+
+    /// Total kinetic energy ½ Σ m |v|², J.
+    pub fn kinetic_energy(&self) -> f64 {
+        self.mass
+            .iter()
+            .zip(&self.vel)
+            .map(|(m, v)| 0.5 * m * v.norm_squared())
+            .sum()
+    }
+}
+
+/// Reused buffers for [`Fluid::permute`], so a step allocates nothing.
+#[derive(Debug, Clone, Default)]
+pub struct PermuteScratch {
+    u32s: Vec<u32>,
+    u8s: Vec<u8>,
+    u16s: Vec<u16>,
+    v2s: Vec<V2>,
+    f64s: Vec<f64>,
+    sym2s: Vec<Sym2>,
+}
+
+fn permute_col<T: Copy + Send + Sync>(col: &mut Vec<T>, perm: &[u32], tmp: &mut Vec<T>) {
+    if col.is_empty() {
+        return;
+    }
+    tmp.clear();
+    tmp.extend_from_slice(col);
+    let src: &[T] = tmp;
+    col.par_iter_mut()
+        .zip(perm.par_iter())
+        .with_min_len(4096)
+        .for_each(|(dst, &k)| *dst = src[k as usize]);
+}
+
+/// Wall (dummy) particles of Adami, Hu & Adams 2012. Positions are fixed; pressure and ghost
+/// velocity are extrapolated from the fluid every step.
+#[derive(Debug, Clone, Default)]
+pub struct Walls {
+    /// Position, m.
+    pub pos: Vec<V2>,
+    /// Volume (area in 2D) of the wall particle, m².
+    pub volume: Vec<f64>,
+    /// Prescribed wall velocity, m/s (zero for fixed walls).
+    pub vel: Vec<V2>,
+    /// Whether the wall particle belongs to a no-slip side.
+    pub no_slip: Vec<bool>,
+    /// Extrapolated pressure, Pa (Adami et al. 2012 Eq. 27).
+    pub p: Vec<f64>,
+    /// Ghost velocity for the viscous terms, m/s (Adami et al. 2012 Eq. 23).
+    pub ghost_vel: Vec<V2>,
+    /// Whether any fluid particle is within reach this step.
+    pub active: Vec<bool>,
+    /// Wall density per phase from the phase's inverse EOS at p: `rho[phase * n + w]`.
+    pub rho: Vec<f64>,
+}
+
+impl Walls {
+    /// Number of wall particles.
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    /// Whether there are no walls.
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Reorders every column (new index k holds old `perm[k]`).
+    pub fn permute(&mut self, perm: &[u32]) {
+        fn p<T: Copy>(c: &mut Vec<T>, perm: &[u32]) {
+            let old = c.clone();
+            for (dst, &k) in c.iter_mut().zip(perm) {
+                *dst = old[k as usize];
+            }
+        }
+        p(&mut self.pos, perm);
+        p(&mut self.volume, perm);
+        p(&mut self.vel, perm);
+        p(&mut self.no_slip, perm);
+        p(&mut self.p, perm);
+        p(&mut self.ghost_vel, perm);
+        p(&mut self.active, perm);
+    }
+}

@@ -1,0 +1,793 @@
+//! The simulation: state, the scheme's stages, and the time integrator.
+//!
+//! # Scheme (one step)
+//! 1. choose Δt (fixed, or the smallest of the limits in [`crate::timestep`]);
+//! 2. integrate ([`Integrator`]): `verlet` (Monaghan 1989, as in DualSPHysics; one force
+//!    evaluation per step) or `symplectic` (position Verlet, two evaluations per step);
+//! 3. each evaluation ([`Simulation::compute_derivatives`]): smoothing length → cell sort and
+//!    neighbour lists → EOS (Eq. 8) → wall extrapolation (Adami et al. 2012) → strain rate
+//!    (Eq. 5) → continuity and momentum (Eq. 4) with gravity and the optional buoyancy of
+//!    Eq. 6;
+//! 4. health check: NaN/∞, density band, domain box.
+//!
+//! A kick-drift-kick leapfrog that kicks ρ like v, with both rates taken at the same half
+//! state, integrates the acoustic ρ–v oscillation like forward Euler and grows without bound
+//! at any Courant number (this was measured on the hydrostatic tank); both schemes here
+//! treat ρ consistently.
+//!
+//! Density is integrated like velocity (continuity equation, Eq. 4), so the singular
+//! `zhang2022` kernel is never evaluated at r = 0.
+//!
+//! # Walls (Adami, Hu & Adams 2012, J. Comput. Phys. 231:7057)
+//! Dummy particles outside the domain take the pressure p_w = (Σ_f p_f W_wf + g·Σ_f ρ_f r_wf
+//! W_wf)/Σ_f W_wf (their Eq. 27, fixed walls) and, for each phase, the density that phase's EOS
+//! gives at p_w. A fluid particle sees a wall particle in the continuity equation (with the
+//! wall's own velocity, so the wall is impermeable) and in the pressure term of Eq. 4. The
+//! viscous wall term uses the ghost velocity 2 v_wall − ṽ_f (their Eq. 22-23) in the laminar
+//! form of Morris et al. 1997, whatever the fluid's viscous model; a free-slip wall has none.
+//!
+//! # Determinism
+//! Every per-particle sum is a gather over a neighbour list in a fixed order, and neighbour
+//! lists are built in fixed chunks, so results are bitwise identical for any thread count.
+
+use crate::case::{Case, Integrator, SmoothingLength, StepControl, Viscosity};
+use crate::eos::Tait;
+use crate::error::{CaseError, Diverged, DivergenceReason};
+use crate::kernel::{Kernel, KernelKind};
+use crate::neighbours::{grid_neighbours, CellGrid, ChunkedLists};
+use crate::particles::{Fluid, PermuteScratch, Walls, V2};
+use crate::setup;
+use crate::timestep::{DtLimits, Governing, StateExtremes};
+use rayon::prelude::*;
+
+/// Per-phase constants used in the inner loops.
+#[derive(Debug, Clone, Copy)]
+pub struct PhaseConsts {
+    /// EOS.
+    pub eos: Tait,
+    /// Dynamic viscosity, Pa·s.
+    pub mu: f64,
+    /// Sound speed at ρ0, m/s.
+    pub c0: f64,
+}
+
+/// What one step did.
+#[derive(Debug, Clone, Copy)]
+pub struct StepInfo {
+    /// The limits and the step taken.
+    pub limits: DtLimits,
+    /// Fluid-fluid neighbour pairs (directed) this step.
+    pub pairs: usize,
+}
+
+/// A running simulation.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    /// The case it runs.
+    pub case: Case,
+    /// Per-phase constants, by phase index.
+    pub phases: Vec<PhaseConsts>,
+    /// Fluid particles (in cell order; see `Fluid::id`).
+    pub fluid: Fluid,
+    /// Wall particles.
+    pub walls: Walls,
+    /// Simulated time, s.
+    pub time: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// The limits of the last step.
+    pub last_limits: DtLimits,
+    /// The last step taken, s (0 before the first; the Verlet scheme needs it).
+    pub last_dt: f64,
+    /// Sound speed of each fluid particle this step, m/s (derived from ρ).
+    pub sound_speed: Vec<f64>,
+    gravity: V2,
+    buoyancy: Option<(u8, f64)>,
+    grid_lo: V2,
+    grid_hi: V2,
+    grid: CellGrid,
+    wall_grid: CellGrid,
+    wall_sorted: Vec<u32>,
+    nb_fluid: ChunkedLists,
+    nb_wall: ChunkedLists,
+    nb_wall_fluid: ChunkedLists,
+    keys: Vec<u32>,
+    perm: Vec<u32>,
+    scratch: PermuteScratch,
+}
+
+impl Simulation {
+    /// Builds particles from a validated case and computes the initial derivatives.
+    pub fn new(case: &Case) -> Result<Simulation, CaseError> {
+        Self::new_named(case, "<case>")
+    }
+
+    /// As [`Simulation::new`], naming the case file in set-up errors.
+    pub fn new_named(case: &Case, file: &str) -> Result<Simulation, CaseError> {
+        case.validate(file)?;
+        let (fluid, walls) = setup::build(case, file)?;
+        let phases: Vec<PhaseConsts> = case
+            .phases
+            .iter()
+            .map(|p| {
+                let eos = Tait::from_phase(p);
+                PhaseConsts {
+                    eos,
+                    mu: p.mu,
+                    c0: eos.sound_speed(p.rho0),
+                }
+            })
+            .collect();
+        let layers = setup::wall_layers(case) as f64;
+        let pad = (layers + 2.0) * case.numerics.dx + case.health.domain_margin;
+        let grid_lo = V2::new(case.domain.min[0] - pad, case.domain.min[1] - pad);
+        let grid_hi = V2::new(case.domain.max[0] + pad, case.domain.max[1] + pad);
+        let buoyancy = case.physics.explicit_buoyancy.as_ref().map(|b| {
+            let k = case.phase_index(&b.liquid).expect("validated");
+            (k as u8, case.phases[k].rho0)
+        });
+        let mut sim = Simulation {
+            case: case.clone(),
+            phases,
+            fluid,
+            walls,
+            time: 0.0,
+            step: 0,
+            last_limits: DtLimits::default(),
+            last_dt: 0.0,
+            sound_speed: Vec::new(),
+            gravity: V2::from(case.physics.gravity),
+            buoyancy,
+            grid_lo,
+            grid_hi,
+            grid: CellGrid::default(),
+            wall_grid: CellGrid::default(),
+            wall_sorted: Vec::new(),
+            nb_fluid: ChunkedLists::default(),
+            nb_wall: ChunkedLists::default(),
+            nb_wall_fluid: ChunkedLists::default(),
+            keys: Vec::new(),
+            perm: Vec::new(),
+            scratch: PermuteScratch::default(),
+        };
+        let nw = sim.walls.len();
+        sim.walls.rho = vec![0.0; nw * sim.phases.len()];
+        sim.compute_derivatives();
+        Ok(sim)
+    }
+
+    /// Number of fluid particles.
+    pub fn n_fluid(&self) -> usize {
+        self.fluid.len()
+    }
+
+    /// Advances one step.
+    pub fn step(&mut self) -> Result<StepInfo, Diverged> {
+        let limits = self.choose_dt()?;
+        match self.case.numerics.integrator {
+            Integrator::Verlet => self.verlet_step(limits.dt),
+            Integrator::Symplectic => self.symplectic_step(limits.dt),
+        }
+        self.last_dt = limits.dt;
+        self.last_limits = limits;
+        self.check_health()?;
+        Ok(StepInfo {
+            limits,
+            pairs: self.nb_fluid.pairs(),
+        })
+    }
+
+    /// Steps until `time >= t_end` (the last step is not shortened).
+    pub fn run_until(&mut self, t_end: f64) -> Result<(), Diverged> {
+        while self.time < t_end {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// Verlet (Monaghan 1989; DualSPHysics): with a^n and D^n = (dρ/dt)^n at the current
+    /// state, v^{n+1} = v^{n-1} + (Δt_n + Δt_{n-1}) a^n, ρ^{n+1} = ρ^{n-1} + (Δt_n + Δt_{n-1}) D^n,
+    /// x^{n+1} = x^n + Δt v^n + ½Δt² a^n; every `verlet_reset` steps (and at the first) the
+    /// Euler form v^{n+1} = v^n + Δt a^n, ρ^{n+1} = ρ^n + Δt D^n.
+    fn verlet_step(&mut self, dt: f64) {
+        let euler = self.step % self.case.numerics.verlet_reset == 0 || self.last_dt == 0.0;
+        let span = if euler { dt } else { dt + self.last_dt };
+        {
+            let Fluid {
+                pos,
+                vel,
+                rho,
+                acc,
+                drho,
+                vel_prev,
+                rho_prev,
+                ..
+            } = &mut self.fluid;
+            pos.par_iter_mut()
+                .zip(vel.par_iter_mut().zip(vel_prev.par_iter_mut()))
+                .zip(rho.par_iter_mut().zip(rho_prev.par_iter_mut()))
+                .zip(acc.par_iter().zip(drho.par_iter()))
+                .with_min_len(2048)
+                .for_each(|(((x, (v, vp)), (r, rp)), (a, d))| {
+                    *x += dt * *v + 0.5 * dt * dt * a;
+                    let (v_base, r_base) = if euler { (*v, *r) } else { (*vp, *rp) };
+                    *vp = *v;
+                    *rp = *r;
+                    *v = v_base + span * a;
+                    *r = r_base + span * d;
+                });
+        }
+        self.time += dt;
+        self.step += 1;
+        self.compute_derivatives();
+    }
+
+    /// Symplectic position-Verlet: x^{n+½} = x^n + ½Δt v^n, v^{n+½} = v^n + ½Δt a^n,
+    /// ρ^{n+½} = ρ^n + ½Δt D^n; forces at n+½; v^{n+1} = v^n + Δt a^{n+½},
+    /// x^{n+1} = x^{n+½} + ½Δt v^{n+1}, ρ^{n+1} = ρ^n (2 − ε)/(2 + ε) with
+    /// ε = −(D^{n+½}/ρ^{n+½}) Δt; forces at n+1 for the next step.
+    fn symplectic_step(&mut self, dt: f64) {
+        let hdt = 0.5 * dt;
+        {
+            let Fluid {
+                pos,
+                vel,
+                rho,
+                acc,
+                drho,
+                vel_prev,
+                rho_prev,
+                ..
+            } = &mut self.fluid;
+            pos.par_iter_mut()
+                .zip(vel.par_iter_mut().zip(vel_prev.par_iter_mut()))
+                .zip(rho.par_iter_mut().zip(rho_prev.par_iter_mut()))
+                .zip(acc.par_iter().zip(drho.par_iter()))
+                .with_min_len(2048)
+                .for_each(|(((x, (v, vp)), (r, rp)), (a, d))| {
+                    *vp = *v;
+                    *rp = *r;
+                    *x += hdt * *v;
+                    *v += hdt * a;
+                    *r += hdt * d;
+                });
+        }
+        self.time += hdt;
+        self.compute_derivatives();
+        {
+            let Fluid {
+                pos,
+                vel,
+                rho,
+                acc,
+                drho,
+                vel_prev,
+                rho_prev,
+                ..
+            } = &mut self.fluid;
+            pos.par_iter_mut()
+                .zip(vel.par_iter_mut().zip(vel_prev.par_iter()))
+                .zip(rho.par_iter_mut().zip(rho_prev.par_iter()))
+                .zip(acc.par_iter().zip(drho.par_iter()))
+                .with_min_len(2048)
+                .for_each(|(((x, (v, vp)), (r, rp)), (a, d))| {
+                    *v = vp + dt * a;
+                    *x += hdt * *v;
+                    let eps = -(d / *r) * dt;
+                    *r = rp * (2.0 - eps) / (2.0 + eps);
+                });
+        }
+        self.time += hdt;
+        self.step += 1;
+        self.compute_derivatives();
+    }
+
+    /// The time-step limits for the current state, and the step to take.
+    pub fn limits(&self) -> DtLimits {
+        let f = &self.fluid;
+        let phases = &self.phases;
+        let ext = (0..f.len())
+            .into_par_iter()
+            .with_min_len(2048)
+            .fold(
+                || StateExtremes::IDENTITY,
+                |mut e, i| {
+                    let h = f.h[i];
+                    let c = self.sound_speed[i];
+                    e.acoustic = e.acoustic.min(h / (c + f.vel[i].norm()));
+                    let mu = phases[f.phase[i] as usize].mu;
+                    if mu > 0.0 {
+                        e.viscous = e.viscous.min(f.rho[i] * h * h / mu);
+                    }
+                    let a = f.acc[i].norm();
+                    if a > 0.0 {
+                        e.body_force = e.body_force.min((h / a).sqrt());
+                    }
+                    e
+                },
+            )
+            .reduce(|| StateExtremes::IDENTITY, StateExtremes::merge);
+        let (cfl, visc, force, max_dt) = match &self.case.time.step {
+            StepControl::Adaptive {
+                cfl,
+                viscous,
+                force,
+                max_dt,
+                ..
+            } => (*cfl, *viscous, *force, *max_dt),
+            // Report limits with the usual coefficients when the step is fixed.
+            StepControl::Fixed { .. } => (0.25, 0.125, 0.25, None),
+        };
+        let mut l = DtLimits {
+            acoustic: cfl * ext.acoustic,
+            viscous: visc * ext.viscous,
+            body_force: force * ext.body_force,
+            capillary: 0.25 * ext.capillary,
+            dt: 0.0,
+            governing: Governing::Fixed,
+        };
+        match &self.case.time.step {
+            StepControl::Fixed { dt } => {
+                l.dt = *dt;
+                l.governing = Governing::Fixed;
+            }
+            StepControl::Adaptive { .. } => {
+                let (dt, g) = l.smallest();
+                l.dt = dt;
+                l.governing = g;
+                if let Some(m) = max_dt {
+                    if m < l.dt {
+                        l.dt = m;
+                        l.governing = Governing::MaxDt;
+                    }
+                }
+            }
+        }
+        l
+    }
+
+    fn choose_dt(&self) -> Result<DtLimits, Diverged> {
+        let l = self.limits();
+        if let StepControl::Adaptive { min_dt, .. } = &self.case.time.step {
+            if !(l.dt >= *min_dt) {
+                // The particle that sets the acoustic limit is the likeliest culprit.
+                let i = self.worst_acoustic_particle();
+                return Err(Diverged {
+                    step: self.step,
+                    time: self.time,
+                    particle: self.fluid.id.get(i).copied().unwrap_or(0),
+                    reason: DivergenceReason::TimeStepCollapsed {
+                        dt: l.dt,
+                        min: *min_dt,
+                    },
+                });
+            }
+        }
+        Ok(l)
+    }
+
+    fn worst_acoustic_particle(&self) -> usize {
+        let f = &self.fluid;
+        (0..f.len())
+            .min_by(|&a, &b| {
+                let ka = f.h[a] / (self.sound_speed[a] + f.vel[a].norm());
+                let kb = f.h[b] / (self.sound_speed[b] + f.vel[b].norm());
+                ka.partial_cmp(&kb).unwrap_or(std::cmp::Ordering::Less)
+            })
+            .unwrap_or(0)
+    }
+
+    /// Recomputes every derived quantity and the rates (a, dρ/dt) from positions,
+    /// velocities and densities: the body of stage 4 of the scheme.
+    pub fn compute_derivatives(&mut self) {
+        let kernel = self.case.numerics.kernel;
+        self.update_smoothing_length();
+        self.sort_and_search();
+        self.update_pressure();
+        crate::with_kernel!(kernel, K => {
+            self.extrapolate_walls::<K>();
+            if self.case.numerics.viscosity == Viscosity::Zhang2022 {
+                self.strain_rate::<K>();
+            }
+            self.forces::<K>();
+        });
+    }
+
+    fn update_smoothing_length(&mut self) {
+        let eta = self.case.numerics.eta;
+        match self.case.numerics.smoothing_length {
+            SmoothingLength::Fixed => {}
+            SmoothingLength::Variable => {
+                let Fluid { h, mass, rho, .. } = &mut self.fluid;
+                h.par_iter_mut()
+                    .zip(mass.par_iter().zip(rho.par_iter()))
+                    .with_min_len(2048)
+                    .for_each(|(h, (m, r))| *h = eta * (m / r).sqrt());
+            }
+        }
+    }
+
+    fn sort_and_search(&mut self) {
+        let hmax = self
+            .fluid
+            .h
+            .par_iter()
+            .cloned()
+            .reduce(|| 0.0, f64::max)
+            .max(1e-300);
+        let cell = 2.0 * hmax;
+        self.grid.reshape(self.grid_lo, self.grid_hi, cell);
+        self.grid
+            .sort(&self.fluid.pos, &mut self.keys, &mut self.perm);
+        self.fluid.permute(&self.perm, &mut self.scratch);
+        grid_neighbours(
+            &self.grid,
+            &self.fluid.pos,
+            &self.fluid.h,
+            &mut self.nb_fluid,
+        );
+        if self.walls.is_empty() {
+            self.nb_wall.build(self.fluid.len(), |_, _| {});
+            return;
+        }
+        if self.wall_grid.reshape(self.grid_lo, self.grid_hi, cell) || self.wall_sorted.is_empty() {
+            let mut keys = Vec::new();
+            self.wall_grid
+                .sort(&self.walls.pos, &mut keys, &mut self.wall_sorted);
+        }
+        let (grid, wall_grid) = (&self.grid, &self.wall_grid);
+        let (fpos, fh) = (&self.fluid.pos, &self.fluid.h);
+        let (wpos, wsorted) = (&self.walls.pos, &self.wall_sorted);
+        self.nb_wall.build(fpos.len(), |i, out| {
+            let (xi, s) = (fpos[i], 2.0 * fh[i]);
+            wall_grid.for_each_candidate_range(xi, |range| {
+                for k in range {
+                    let w = wsorted[k] as usize;
+                    if (xi - wpos[w]).norm_squared() <= s * s {
+                        out.push(w as u32);
+                    }
+                }
+            });
+        });
+        self.nb_wall_fluid.build(wpos.len(), |w, out| {
+            let xw = wpos[w];
+            grid.for_each_candidate_range(xw, |range| {
+                for j in range {
+                    let s = 2.0 * fh[j];
+                    if (xw - fpos[j]).norm_squared() <= s * s {
+                        out.push(j as u32);
+                    }
+                }
+            });
+        });
+    }
+
+    fn update_pressure(&mut self) {
+        let phases = &self.phases;
+        let Fluid { p, rho, phase, .. } = &mut self.fluid;
+        self.sound_speed.resize(rho.len(), 0.0);
+        p.par_iter_mut()
+            .zip(self.sound_speed.par_iter_mut())
+            .zip(rho.par_iter().zip(phase.par_iter()))
+            .with_min_len(2048)
+            .for_each(|((p, c), (r, ph))| {
+                let e = &phases[*ph as usize].eos;
+                *p = e.pressure(*r);
+                *c = e.sound_speed(*r);
+            });
+    }
+
+    fn extrapolate_walls<K: Kernel>(&mut self) {
+        if self.walls.is_empty() {
+            return;
+        }
+        let g = self.gravity;
+        let f = &self.fluid;
+        let nb = &self.nb_wall_fluid;
+        let phases = &self.phases;
+        let nw = self.walls.len();
+        let Walls {
+            pos,
+            vel,
+            p,
+            ghost_vel,
+            active,
+            rho,
+            ..
+        } = &mut self.walls;
+        p.par_iter_mut()
+            .zip(ghost_vel.par_iter_mut())
+            .zip(active.par_iter_mut())
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(w, ((pw, gv), act))| {
+                let xw = pos[w];
+                let (mut sw, mut sp, mut srho_r) = (0.0, 0.0, V2::zeros());
+                let mut sv = V2::zeros();
+                for &j in nb.get(w) {
+                    let j = j as usize;
+                    let r_wf = xw - f.pos[j];
+                    let wk = K::w(r_wf.norm(), f.h[j]);
+                    sw += wk;
+                    sp += f.p[j] * wk;
+                    srho_r += f.rho[j] * wk * r_wf;
+                    sv += wk * f.vel[j];
+                }
+                if sw > 0.0 {
+                    *pw = (sp + g.dot(&srho_r)) / sw;
+                    *gv = 2.0 * vel[w] - sv / sw;
+                    *act = true;
+                } else {
+                    *pw = 0.0;
+                    *gv = vel[w];
+                    *act = false;
+                }
+            });
+        // Density of each wall particle as seen by each phase (inverse EOS at p_w).
+        let pw = &*p;
+        rho.par_chunks_mut(nw).enumerate().for_each(|(k, rk)| {
+            let e = &phases[k].eos;
+            for (r, p) in rk.iter_mut().zip(pw) {
+                *r = e.density(*p);
+            }
+        });
+    }
+
+    fn strain_rate<K: Kernel>(&mut self) {
+        let nb = &self.nb_fluid;
+        let nbw = &self.nb_wall;
+        let walls = &self.walls;
+        let Fluid {
+            pos,
+            vel,
+            rho,
+            mass,
+            h,
+            strain,
+            ..
+        } = &mut self.fluid;
+        let (pos, vel, rho, mass, h) = (&*pos, &*vel, &*rho, &*mass, &*h);
+        strain
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(i, e)| {
+                let (xi, vi, hi) = (pos[i], vel[i], h[i]);
+                let (mut exx, mut exy, mut eyy) = (0.0, 0.0, 0.0);
+                let mut add = |vol: f64, vji: V2, gw: V2| {
+                    let d = vji.dot(&gw);
+                    exx += vol * (2.0 * vji.x * gw.x - (2.0 / 3.0) * d);
+                    exy += vol * (vji.x * gw.y + vji.y * gw.x);
+                    eyy += vol * (2.0 * vji.y * gw.y - (2.0 / 3.0) * d);
+                };
+                for &j in nb.get(i) {
+                    let j = j as usize;
+                    let rij = xi - pos[j];
+                    let hij = 0.5 * (hi + h[j]);
+                    let gw = rij * K::grad_factor(rij.norm(), hij);
+                    add(mass[j] / rho[j], vel[j] - vi, gw);
+                }
+                for &w in nbw.get(i) {
+                    let w = w as usize;
+                    if !walls.no_slip[w] {
+                        continue;
+                    }
+                    let rij = xi - walls.pos[w];
+                    let gw = rij * K::grad_factor(rij.norm(), hi);
+                    add(walls.volume[w], walls.ghost_vel[w] - vi, gw);
+                }
+                *e = [exx, exy, eyy];
+            });
+    }
+
+    fn forces<K: Kernel>(&mut self) {
+        let nb = &self.nb_fluid;
+        let nbw = &self.nb_wall;
+        let walls = &self.walls;
+        let nw = walls.len();
+        let phases = &self.phases;
+        let cs = &self.sound_speed;
+        let visc = self.case.numerics.viscosity;
+        let alpha = self.case.numerics.artificial_viscosity;
+        let delta = self.case.numerics.density_diffusion;
+        let g = self.gravity;
+        let buoy = self.buoyancy;
+        let Fluid {
+            pos,
+            vel,
+            rho,
+            mass,
+            h,
+            p,
+            phase,
+            strain,
+            acc,
+            drho,
+            ..
+        } = &mut self.fluid;
+        let (pos, vel, rho, mass, h, p, phase, strain) =
+            (&*pos, &*vel, &*rho, &*mass, &*h, &*p, &*phase, &*strain);
+        acc.par_iter_mut()
+            .zip(drho.par_iter_mut())
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(i, (ai_out, di_out))| {
+                let (xi, vi, rhoi, hi) = (pos[i], vel[i], rho[i], h[i]);
+                let phi = phase[i];
+                let pc = &phases[phi as usize];
+                let mui = pc.mu;
+                let pri = p[i] / (rhoi * rhoi);
+                let ci = cs[i];
+                let si = strain[i];
+                let ti = [
+                    mui * si[0] / (rhoi * rhoi),
+                    mui * si[1] / (rhoi * rhoi),
+                    mui * si[2] / (rhoi * rhoi),
+                ];
+                let mut ai = V2::zeros();
+                let mut di = 0.0;
+                let mut diff = 0.0;
+                let hydro_k = pc.eos.rho0 / (pc.c0 * pc.c0);
+                for &j in nb.get(i) {
+                    let j = j as usize;
+                    let rij = xi - pos[j];
+                    let r2 = rij.norm_squared();
+                    let r = r2.sqrt();
+                    let hij = 0.5 * (hi + h[j]);
+                    let fw = K::grad_factor(r, hij);
+                    let gw = rij * fw;
+                    let vij = vi - vel[j];
+                    let (rhoj, mj) = (rho[j], mass[j]);
+                    di += mj / rhoj * vij.dot(&gw);
+                    let prj = p[j] / (rhoj * rhoj);
+                    ai -= mj * (pri + prj) * gw;
+                    let phj = phase[j];
+                    match visc {
+                        Viscosity::Zhang2022 => {
+                            let muj = phases[phj as usize].mu;
+                            let sj = strain[j];
+                            let k = muj / (rhoj * rhoj);
+                            let t = [ti[0] + k * sj[0], ti[1] + k * sj[1], ti[2] + k * sj[2]];
+                            ai +=
+                                mj * V2::new(t[0] * gw.x + t[1] * gw.y, t[1] * gw.x + t[2] * gw.y);
+                        }
+                        Viscosity::Morris1997 => {
+                            let muj = phases[phj as usize].mu;
+                            let k =
+                                (mui + muj) / (rhoi * rhoj) * (r2 * fw) / (r2 + 0.01 * hij * hij);
+                            ai += mj * k * vij;
+                        }
+                    }
+                    if alpha > 0.0 {
+                        let vr = vij.dot(&rij);
+                        if vr < 0.0 {
+                            let muij = hij * vr / (r2 + 0.01 * hij * hij);
+                            let pij = -alpha * 0.5 * (ci + cs[j]) * muij / (0.5 * (rhoi + rhoj));
+                            ai -= mj * pij * gw;
+                        }
+                    }
+                    if delta > 0.0 && phj == phi {
+                        // Hydrostatic part of ρ_j − ρ_i, linearised (Fourtakas et al. 2019):
+                        // ρ0 g·(x_j − x_i)/c0², removed so diffusion leaves hydrostatics alone.
+                        let rho_h = hydro_k * g.dot(&(-rij));
+                        diff += mj / rhoj * 2.0 * (rhoj - rhoi - rho_h) * (-r2 * fw)
+                            / (r2 + 0.01 * hij * hij);
+                    }
+                }
+                for &w in nbw.get(i) {
+                    let w = w as usize;
+                    let riw = xi - walls.pos[w];
+                    let r2 = riw.norm_squared();
+                    let fw = K::grad_factor(r2.sqrt(), hi);
+                    let gw = riw * fw;
+                    let rhow = walls.rho[phi as usize * nw + w];
+                    let vw = walls.volume[w];
+                    let mw = rhow * vw;
+                    di += vw * (vi - walls.vel[w]).dot(&gw);
+                    ai -= mw * (pri + walls.p[w] / (rhow * rhow)) * gw;
+                    if walls.no_slip[w] && mui > 0.0 {
+                        let k = 2.0 * mui / (rhoi * rhow) * (r2 * fw) / (r2 + 0.01 * hi * hi);
+                        ai += mw * k * (vi - walls.ghost_vel[w]);
+                    }
+                    if alpha > 0.0 {
+                        let viw = vi - walls.vel[w];
+                        let vr = viw.dot(&riw);
+                        if vr < 0.0 {
+                            let muij = hi * vr / (r2 + 0.01 * hi * hi);
+                            let pij = -alpha * ci * muij / (0.5 * (rhoi + rhow));
+                            ai -= mw * pij * gw;
+                        }
+                    }
+                }
+                ai += g;
+                if let Some((liq, rho_l)) = buoy {
+                    if phi != liq {
+                        ai -= ((rho_l - rhoi) / rho_l) * g;
+                    }
+                }
+                *ai_out = ai;
+                *di_out = rhoi * di + delta * hi * pc.c0 * diff;
+            });
+    }
+
+    fn check_health(&self) -> Result<(), Diverged> {
+        let f = &self.fluid;
+        let band = self.case.health.density_band;
+        let m = self.case.health.domain_margin;
+        let (lo, hi) = (self.case.domain.min, self.case.domain.max);
+        let phases = &self.phases;
+        let bad = (0..f.len())
+            .into_par_iter()
+            .with_min_len(2048)
+            .find_map_first(|i| {
+                let (x, v, r) = (f.pos[i], f.vel[i], f.rho[i]);
+                if !(x.x.is_finite() && x.y.is_finite()) {
+                    return Some((i, DivergenceReason::NotFinite { field: "position" }));
+                }
+                if !(v.x.is_finite() && v.y.is_finite()) {
+                    return Some((i, DivergenceReason::NotFinite { field: "velocity" }));
+                }
+                if !r.is_finite() {
+                    return Some((i, DivergenceReason::NotFinite { field: "density" }));
+                }
+                let r0 = phases[f.phase[i] as usize].eos.rho0;
+                let (rmin, rmax) = (r0 * (1.0 - band), r0 * (1.0 + band));
+                if r < rmin || r > rmax {
+                    return Some((
+                        i,
+                        DivergenceReason::DensityOutOfBand {
+                            rho: r,
+                            min: rmin,
+                            max: rmax,
+                        },
+                    ));
+                }
+                if x.x < lo[0] - m || x.x > hi[0] + m || x.y < lo[1] - m || x.y > hi[1] + m {
+                    return Some((i, DivergenceReason::LeftDomain { x: x.x, y: x.y }));
+                }
+                None
+            });
+        match bad {
+            None => Ok(()),
+            Some((i, reason)) => Err(Diverged {
+                step: self.step,
+                time: self.time,
+                particle: f.id[i],
+                reason,
+            }),
+        }
+    }
+
+    /// Fluid-fluid neighbour lists of the current step (for probes and surface models).
+    pub fn fluid_neighbours(&self) -> &ChunkedLists {
+        &self.nb_fluid
+    }
+
+    /// The kernel in use.
+    pub fn kernel(&self) -> KernelKind {
+        self.case.numerics.kernel
+    }
+
+    /// Mean number of fluid neighbours per fluid particle.
+    pub fn mean_neighbours(&self) -> f64 {
+        if self.fluid.is_empty() {
+            0.0
+        } else {
+            self.nb_fluid.pairs() as f64 / self.fluid.len() as f64
+        }
+    }
+
+    /// Neighbour passes over the fluid per step (strain rate and forces), for throughput
+    /// accounting.
+    pub fn force_passes_per_step(&self) -> usize {
+        let per_eval = match self.case.numerics.viscosity {
+            Viscosity::Zhang2022 => 2,
+            Viscosity::Morris1997 => 1,
+        };
+        let evals = match self.case.numerics.integrator {
+            Integrator::Verlet => 1,
+            Integrator::Symplectic => 2,
+        };
+        per_eval * evals
+    }
+}

@@ -1,0 +1,292 @@
+//! Physical tests of the solver core (small sizes, run in `cargo test`).
+
+use solver::case::Case;
+use solver::kernel::KernelKind;
+use solver::particles::V2;
+use solver::sim::Simulation;
+
+/// A water tank W x H, water-like (ρ0 = 1000, μ = 1e-3, c0 = 20 m/s ≈ 10 (gH)^(1/2)),
+/// walls left, right and bottom, open top, hydrostatic initial state.
+fn tank(kernel: &str, eta: f64, dx: f64, end: f64) -> Case {
+    let text = format!(
+        r#"
+version = 1
+name = "hydrostatic-tank"
+domain = {{ min = [0.0, 0.0], max = [0.4, 0.6] }}
+walls = {{ sides = ["left", "right", "bottom"], condition = "no_slip" }}
+[[phases]]
+name = "water"
+rho0 = 1000.0
+mu = 1.0e-3
+eos = {{ p_r = 57142.857142857145, gamma = 7.0, p0 = 0.0 }}
+[[blocks]]
+phase = "water"
+shape = {{ kind = "rectangle", min = [0.0, 0.0], max = [0.4, 0.4] }}
+[initial.hydrostatic]
+phase = "water"
+surface = 0.4
+[numerics]
+dx = {dx}
+kernel = "{kernel}"
+eta = {eta}
+artificial_viscosity = 0.02
+density_diffusion = 0.1
+[time]
+end = {end}
+output_interval = 0.1
+step = {{ mode = "adaptive", cfl = 0.25 }}
+[physics]
+gravity = [0.0, -9.81]
+[health]
+density_band = 0.1
+"#
+    );
+    Case::from_toml_str(&text, "tank.toml", &[]).expect("valid tank case")
+}
+
+/// Mean relative pressure error per row of particles deeper than a fifth of the column and
+/// at least 3h from the side walls: (max over rows, max over particles).
+fn hydrostatic_error(sim: &Simulation, depth: f64) -> (f64, f64) {
+    let f = &sim.fluid;
+    let h = sim.case.numerics.eta * sim.case.numerics.dx;
+    let dx = sim.case.numerics.dx;
+    let rho0 = 1000.0;
+    let g = 9.81;
+    // The free surface settles slightly below its initial height: measure it.
+    let top = f.pos.iter().map(|p| p.y).fold(f64::MIN, f64::max) + 0.5 * dx;
+    let mut rows: std::collections::BTreeMap<i64, (f64, f64, usize)> = Default::default();
+    let mut worst_particle: f64 = 0.0;
+    for i in 0..f.len() {
+        let x = f.pos[i];
+        let d = top - x.y;
+        if d < 0.2 * depth || x.x < 3.0 * h || x.x > 0.4 - 3.0 * h || x.y < 3.0 * h {
+            continue;
+        }
+        let p_ref = rho0 * g * d;
+        worst_particle = worst_particle.max((f.p[i] - p_ref).abs() / p_ref);
+        let e = rows.entry((x.y / dx).round() as i64).or_default();
+        e.0 += f.p[i];
+        e.1 += p_ref;
+        e.2 += 1;
+    }
+    let worst_row = rows
+        .values()
+        .map(|(p, r, _)| (p - r).abs() / r)
+        .fold(0.0, f64::max);
+    (worst_row, worst_particle)
+}
+
+/// Runs the tank to t = 3 s: (simulation, worst row-mean error, KE samples).
+fn settle(kernel: &str, eta: f64) -> (Simulation, f64, Vec<f64>) {
+    let case = tank(kernel, eta, 0.01, 3.0);
+    let mut sim = Simulation::new(&case).unwrap();
+    let mut ke = Vec::new();
+    while sim.time < case.time.end {
+        sim.step().unwrap_or_else(|e| panic!("{kernel}: {e}"));
+        if sim.step % 50 == 0 {
+            ke.push(sim.fluid.kinetic_energy());
+        }
+    }
+    let (row, _) = hydrostatic_error(&sim, 0.4);
+    (sim, row, ke)
+}
+
+/// Standard kernels: the pressure at depth is hydrostatic within 2 %. Wendland C2 runs at
+/// h/Δx = 1.5 because at 1.3 its discrete gradient moment on a square lattice is 0.974,
+/// which shows up as a 2.7 % steeper pressure gradient (measured).
+#[test]
+fn hydrostatic_tank_holds_water() {
+    for (kernel, eta) in [("wendland_c2", 1.5), ("cubic_spline", 1.3)] {
+        let (sim, row, ke) = settle(kernel, eta);
+        // No particle crossed a wall or left the box.
+        for x in &sim.fluid.pos {
+            assert!(
+                x.x > 0.0 && x.x < 0.4 && x.y > 0.0,
+                "{kernel}: particle at {x:?}"
+            );
+        }
+        println!(
+            "{kernel} (h/dx = {eta}): {} particles, {} steps, worst row-mean pressure error {:.3} %",
+            sim.n_fluid(),
+            sim.step,
+            100.0 * row
+        );
+        assert!(row < 0.02, "{kernel}: row-mean pressure error {row}");
+        // Kinetic energy decays: the square lattice rearranges (the peak), then settles.
+        let peak = ke.iter().cloned().fold(0.0, f64::max);
+        let tail = &ke[ke.len() * 3 / 4..];
+        let tail_mean = tail.iter().sum::<f64>() / tail.len() as f64;
+        println!("{kernel}: peak KE {peak:.3e} J/m, last-quarter mean {tail_mean:.3e} J/m");
+        assert!(
+            tail_mean < 0.5 * peak,
+            "{kernel}: KE does not decay: {tail_mean} vs {peak}"
+        );
+    }
+}
+
+fn free_block(kernel: &str, viscosity: &str) -> Case {
+    let text = format!(
+        r#"
+version = 1
+name = "momentum"
+domain = {{ min = [-1.0, -1.0], max = [2.0, 2.0] }}
+[[phases]]
+name = "a"
+rho0 = 1.0
+mu = 0.05
+eos = {{ p_r = 10.0, gamma = 7.0, p0 = 0.0 }}
+[[phases]]
+name = "b"
+rho0 = 0.5
+mu = 0.01
+eos = {{ p_r = 10.0, gamma = 7.0, p0 = 0.0 }}
+[[blocks]]
+phase = "a"
+shape = {{ kind = "rectangle", min = [0.0, 0.0], max = [1.0, 1.0] }}
+cut = [{{ kind = "circle", center = [0.5, 0.5], radius = 0.2 }}]
+[[blocks]]
+phase = "b"
+shape = {{ kind = "circle", center = [0.5, 0.5], radius = 0.2 }}
+[numerics]
+dx = 0.04
+kernel = "{kernel}"
+eta = 1.3
+smoothing_length = "variable"
+viscosity = "{viscosity}"
+artificial_viscosity = 0.1
+density_diffusion = 0.1
+[time]
+end = 1.0
+output_interval = 1.0
+step = {{ mode = "fixed", dt = 1.0e-3 }}
+"#
+    );
+    Case::from_toml_str(&text, "momentum.toml", &[]).unwrap()
+}
+
+/// Two phases, random velocities, variable h, every viscous and diffusive term on, no walls
+/// and no gravity: pair forces are equal and opposite, so Σ m v stays put to round-off.
+#[test]
+fn total_momentum_is_conserved_to_round_off() {
+    use rand::{Rng, SeedableRng};
+    for kernel in KernelKind::ALL {
+        for visc in ["zhang2022", "morris1997"] {
+            for integrator in ["verlet", "symplectic"] {
+                let mut case = free_block(kernel.name(), visc);
+                case.numerics.integrator = match integrator {
+                    "verlet" => solver::case::Integrator::Verlet,
+                    _ => solver::case::Integrator::Symplectic,
+                };
+                let mut sim = Simulation::new(&case).unwrap();
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+                for v in sim.fluid.vel.iter_mut() {
+                    *v = V2::new(rng.gen_range(-0.2..0.2), rng.gen_range(-0.2..0.2));
+                }
+                sim.compute_derivatives();
+                let p0 = sim.fluid.momentum();
+                let scale: f64 = sim
+                    .fluid
+                    .mass
+                    .iter()
+                    .zip(&sim.fluid.vel)
+                    .map(|(m, v)| m * v.norm())
+                    .sum();
+                for _ in 0..200 {
+                    sim.step().unwrap();
+                }
+                let dp = (sim.fluid.momentum() - p0).norm();
+                println!(
+                    "{} / {visc} / {integrator}: |ΔP| / Σ m|v| = {:.2e}",
+                    kernel.name(),
+                    dp / scale
+                );
+                assert!(
+                    dp < 1e-12 * scale,
+                    "{} / {visc} / {integrator}: ΔP = {dp:e}",
+                    kernel.name()
+                );
+            }
+        }
+    }
+}
+
+fn run_with_threads(case: &Case, threads: usize, steps: usize) -> Simulation {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut sim = Simulation::new(case).unwrap();
+        for _ in 0..steps {
+            sim.step().unwrap();
+        }
+        sim
+    })
+}
+
+/// The paper's kernel (Eq. 9) does not vanish at q = 2, so its discrete gradient misses the
+/// boundary term: the continuum first moment is 1 − π (2h)² W(2h) = 1 − 30/136 = 0.779 and
+/// an SPH pressure gradient built on it is too weak by that factor. In the tank the pressure
+/// settles about 1/0.779 − 1 ≈ 28 % above hydrostatic. This test pins that documented
+/// behaviour; the tank still holds its water.
+#[test]
+fn zhang2022_kernel_tank_pressure_is_too_high_by_its_moment_deficit() {
+    let (sim, row, _) = settle("zhang2022", 1.3);
+    for x in &sim.fluid.pos {
+        assert!(x.x > 0.0 && x.x < 0.4 && x.y > 0.0, "particle at {x:?}");
+    }
+    let f = &sim.fluid;
+    let top = f.pos.iter().map(|p| p.y).fold(f64::MIN, f64::max) + 0.005;
+    // Mean of p / (ρ0 g d) over the interior below a fifth of the depth.
+    let (mut s, mut n) = (0.0, 0);
+    for i in 0..f.len() {
+        let d = top - f.pos[i].y;
+        if d > 0.08 && f.pos[i].x > 0.04 && f.pos[i].x < 0.36 && f.pos[i].y > 0.04 {
+            s += f.p[i] / (1000.0 * 9.81 * d);
+            n += 1;
+        }
+    }
+    let ratio = s / n as f64;
+    println!(
+        "zhang2022: mean p / p_hydrostatic = {ratio:.4}, worst row error {:.2} %",
+        100.0 * row
+    );
+    assert!(ratio > 1.15 && ratio < 1.40, "ratio {ratio}");
+}
+
+#[test]
+fn one_and_two_threads_give_bitwise_identical_states() {
+    for case in [
+        tank("zhang2022", 1.3, 0.01, 1.0),
+        free_block("wendland_c2", "zhang2022"),
+    ] {
+        let a = run_with_threads(&case, 1, 150);
+        let b = run_with_threads(&case, 2, 150);
+        assert_eq!(a.time.to_bits(), b.time.to_bits());
+        assert_eq!(a.fluid.id, b.fluid.id);
+        let bits = |v: &[V2]| {
+            v.iter()
+                .flat_map(|x| [x.x.to_bits(), x.y.to_bits()])
+                .collect::<Vec<_>>()
+        };
+        let fbits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&a.fluid.pos), bits(&b.fluid.pos));
+        assert_eq!(bits(&a.fluid.vel), bits(&b.fluid.vel));
+        assert_eq!(fbits(&a.fluid.rho), fbits(&b.fluid.rho));
+        assert_eq!(fbits(&a.fluid.h), fbits(&b.fluid.h));
+    }
+}
+
+#[test]
+fn a_run_that_blows_up_names_step_time_particle_and_reason() {
+    // A fixed step 100x the acoustic limit with a tight density band.
+    let mut case = tank("wendland_c2", 1.3, 0.02, 1.0);
+    case.time.step = solver::case::StepControl::Fixed { dt: 0.02 };
+    let mut sim = Simulation::new(&case).unwrap();
+    let err = sim.run_until(1.0).unwrap_err();
+    let text = err.to_string();
+    assert!(text.starts_with("run diverged at step "), "{text}");
+    assert!(text.contains("particle "), "{text}");
+    assert!(err.step >= 1 && err.time > 0.0);
+    assert!((err.particle as usize) < sim.n_fluid());
+}

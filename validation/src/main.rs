@@ -1,0 +1,2 @@
+//! Validation harness (placeholder until the harness lands).
+fn main() {}
