@@ -1,4 +1,5 @@
 //! Kernel evaluation throughput: W and ∇W per second for each kernel.
+#![allow(missing_docs)]
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use solver::kernel::{CubicSpline, Kernel, WendlandC2, Zhang2022};
 

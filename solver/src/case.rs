@@ -443,7 +443,7 @@ impl Case {
                 file: file.to_string(),
                 line,
                 column,
-                problem: e.message().trim().to_string(),
+                problem: one_line(e.message()),
             }
         })?;
         for (key, value) in overrides {
@@ -452,8 +452,19 @@ impl Case {
         }
         let case: Case = serde_path_to_error::deserialize(toml::Value::Table(tree)).map_err(
             |e: serde_path_to_error::Error<toml::de::Error>| {
-                let key = path_string(e.path());
-                let problem = e.inner().message().trim().to_string();
+                let mut key = path_string(e.path());
+                let mut problem = one_line(e.inner().message());
+                // "missing field `x`" at path P: name the missing key itself, P.x.
+                if let Some(rest) = problem.strip_prefix("missing field `") {
+                    if let Some(name) = rest.strip_suffix('`') {
+                        key = if key == "(top level)" {
+                            name.to_string()
+                        } else {
+                            format!("{key}.{name}")
+                        };
+                        problem = "is required but missing".to_string();
+                    }
+                }
                 CaseError::invalid(file, key, problem)
             },
         )?;
@@ -548,6 +559,19 @@ impl Case {
         }
         if self.phases.len() > 255 {
             return bad("phases", "at most 255 phases".into());
+        }
+        for (i, b) in self.blocks.iter().enumerate() {
+            if self.phase_index(&b.phase).is_none() {
+                let names: Vec<_> = self.phases.iter().map(|p| p.name.as_str()).collect();
+                return bad(
+                    &format!("blocks[{i}].phase"),
+                    format!(
+                        "no phase named `{}` (phases: {})",
+                        b.phase,
+                        names.join(", ")
+                    ),
+                );
+            }
         }
         for (i, p) in self.phases.iter().enumerate() {
             let k = |s: &str| format!("phases[{i}].{s}");
@@ -739,6 +763,14 @@ fn non_negative(file: &str, key: &str, v: f64) -> Result<(), CaseError> {
             format!("must not be negative, got {v}"),
         ))
     }
+}
+
+fn one_line(s: &str) -> String {
+    s.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 fn line_col(text: &str, offset: usize) -> (usize, usize) {

@@ -154,8 +154,8 @@ impl Walls {
 
     /// Reorders every column (new index k holds old `perm[k]`).
     pub fn permute(&mut self, perm: &[u32]) {
-        fn p<T: Copy>(c: &mut Vec<T>, perm: &[u32]) {
-            let old = c.clone();
+        fn p<T: Copy>(c: &mut [T], perm: &[u32]) {
+            let old = c.to_vec();
             for (dst, &k) in c.iter_mut().zip(perm) {
                 *dst = old[k as usize];
             }

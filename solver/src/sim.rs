@@ -349,7 +349,8 @@ impl Simulation {
     fn choose_dt(&self) -> Result<DtLimits, Diverged> {
         let l = self.limits();
         if let StepControl::Adaptive { min_dt, .. } = &self.case.time.step {
-            if !(l.dt >= *min_dt) {
+            // NaN counts as collapsed too.
+            if l.dt.is_nan() || l.dt < *min_dt {
                 // The particle that sets the acoustic limit is the likeliest culprit.
                 let i = self.worst_acoustic_particle();
                 return Err(Diverged {

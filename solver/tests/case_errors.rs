@@ -1,0 +1,228 @@
+//! A corpus of bad case files, each with its error message snapshotted (insta).
+//! Every message must name the file, the key path and the problem.
+
+use solver::case::Case;
+use solver::sim::Simulation;
+
+const GOOD: &str = r#"
+version = 1
+name = "good"
+domain = { min = [0.0, 0.0], max = [1.0, 1.0] }
+walls = { sides = ["left", "right", "bottom", "top"] }
+[[phases]]
+name = "liquid"
+rho0 = 1.0
+mu = 1.0e-3
+eos = { p_r = 1.0, gamma = 7.0, p0 = 1.0 }
+[[phases]]
+name = "gas"
+rho0 = 0.1
+mu = 1.0e-6
+eos = { p_r = 1.0, gamma = 7.0, p0 = 1.5 }
+[[blocks]]
+phase = "liquid"
+shape = { kind = "rectangle", min = [0.0, 0.0], max = [1.0, 1.0] }
+cut = [{ kind = "circle", center = [0.5, 0.5], radius = 0.25 }]
+[[blocks]]
+phase = "gas"
+shape = { kind = "circle", center = [0.5, 0.5], radius = 0.25 }
+label = "bubble"
+[numerics]
+dx = 0.05
+kernel = "zhang2022"
+eta = 1.3
+[time]
+end = 1.0
+output_interval = 0.1
+step = { mode = "fixed", dt = 5.0e-5 }
+"#;
+
+/// (name, edit): the edit replaces the first occurrence of `from` with `to` in GOOD.
+const EDITS: &[(&str, &str, &str)] = &[
+    ("syntax error", "rho0 = 1.0", "rho0 = = 1.0"),
+    ("unclosed table", "[numerics]", "[numerics"),
+    (
+        "unknown top-level key",
+        "version = 1",
+        "version = 1\ncolour = \"blue\"",
+    ),
+    (
+        "unknown key in numerics",
+        "eta = 1.3",
+        "eta = 1.3\nkernal = \"x\"",
+    ),
+    (
+        "unknown kernel",
+        "kernel = \"zhang2022\"",
+        "kernel = \"gaussian\"",
+    ),
+    ("missing key dx", "dx = 0.05\n", ""),
+    (
+        "missing section time",
+        "[time]\nend = 1.0\noutput_interval = 0.1\nstep = { mode = \"fixed\", dt = 5.0e-5 }\n",
+        "",
+    ),
+    ("wrong type", "dx = 0.05", "dx = \"small\""),
+    ("zero spacing", "dx = 0.05", "dx = 0.0"),
+    ("negative spacing", "dx = 0.05", "dx = -0.05"),
+    ("NaN spacing", "dx = 0.05", "dx = nan"),
+    ("infinite density", "rho0 = 1.0", "rho0 = inf"),
+    ("negative viscosity", "mu = 1.0e-3", "mu = -1.0e-3"),
+    (
+        "zero gamma",
+        "gamma = 7.0, p0 = 1.0",
+        "gamma = 0.0, p0 = 1.0",
+    ),
+    ("eta out of range", "eta = 1.3", "eta = 10.0"),
+    ("future version", "version = 1", "version = 2"),
+    ("empty name", "name = \"good\"", "name = \"\""),
+    (
+        "inverted domain",
+        "max = [1.0, 1.0] }\nwalls",
+        "max = [1.0, -1.0] }\nwalls",
+    ),
+    ("unknown wall side", "\"top\"]", "\"roof\"]"),
+    (
+        "block with unknown phase",
+        "phase = \"gas\"",
+        "phase = \"vapour\"",
+    ),
+    (
+        "phase used by no block",
+        "phase = \"gas\"\nshape = { kind = \"circle\", center = [0.5, 0.5], radius = 0.25 }",
+        "phase = \"liquid\"\nshape = { kind = \"circle\", center = [0.5, 0.5], radius = 0.25 }",
+    ),
+    (
+        "duplicate phase name",
+        "name = \"gas\"",
+        "name = \"liquid\"",
+    ),
+    (
+        "unknown shape kind",
+        "kind = \"circle\", center = [0.5, 0.5], radius = 0.25 }\nlabel",
+        "kind = \"ellipse\", center = [0.5, 0.5], radius = 0.25 }\nlabel",
+    ),
+    (
+        "negative radius",
+        "radius = 0.25 }\nlabel",
+        "radius = -0.25 }\nlabel",
+    ),
+    (
+        "block outside the domain",
+        "center = [0.5, 0.5], radius = 0.25 }\nlabel",
+        "center = [1.5, 0.5], radius = 0.25 }\nlabel",
+    ),
+    (
+        "overlapping blocks",
+        "cut = [{ kind = \"circle\", center = [0.5, 0.5], radius = 0.25 }]\n",
+        "",
+    ),
+    ("absurd particle count", "dx = 0.05", "dx = 1.0e-5"),
+    ("zero end time", "end = 1.0", "end = 0.0"),
+    ("step longer than the run", "dt = 5.0e-5", "dt = 5.0"),
+    ("unknown step mode", "mode = \"fixed\"", "mode = \"magic\""),
+    (
+        "cfl above one",
+        "step = { mode = \"fixed\", dt = 5.0e-5 }",
+        "step = { mode = \"adaptive\", cfl = 2.0 }",
+    ),
+    (
+        "array of wrong length",
+        "min = [0.0, 0.0], max = [1.0, 1.0] }\nwalls",
+        "min = [0.0, 0.0, 0.0], max = [1.0, 1.0] }\nwalls",
+    ),
+    (
+        "negative density band",
+        "[time]",
+        "[health]\ndensity_band = -1.0\n[time]",
+    ),
+    (
+        "buoyancy on unknown phase",
+        "[time]",
+        "[physics]\nexplicit_buoyancy = { liquid = \"oil\" }\n[time]",
+    ),
+    (
+        "hydrostatic on unknown phase",
+        "[time]",
+        "[initial.hydrostatic]\nphase = \"oil\"\nsurface = 1.0\n[time]",
+    ),
+];
+
+fn error_for(text: &str) -> String {
+    match Case::from_toml_str(text, "bad.toml", &[]) {
+        Err(e) => e.to_string(),
+        Ok(case) => match Simulation::new_named(&case, "bad.toml") {
+            Err(e) => e.to_string(),
+            Ok(_) => "NO ERROR".to_string(),
+        },
+    }
+}
+
+#[test]
+fn the_good_file_is_good() {
+    let case = Case::from_toml_str(GOOD, "good.toml", &[]).unwrap();
+    Simulation::new(&case).unwrap();
+}
+
+#[test]
+fn every_bad_file_gets_a_message_naming_file_key_and_problem() {
+    let mut out = String::new();
+    for (name, from, to) in EDITS {
+        assert!(GOOD.contains(from), "edit `{name}` does not apply");
+        let text = GOOD.replacen(from, to, 1);
+        let msg = error_for(&text);
+        assert_ne!(msg, "NO ERROR", "`{name}` was accepted");
+        assert!(
+            msg.starts_with("bad.toml"),
+            "`{name}`: message does not name the file: {msg}"
+        );
+        out.push_str(&format!("{name}:\n  {msg}\n"));
+    }
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn bad_overrides_are_refused_with_the_key() {
+    let cases: &[(&str, &str)] = &[
+        ("numerics.kernel", "gaussian"),
+        ("numerics.dx", "-1"),
+        ("nosuch.key", "1"),
+        ("blocks[9].phase", "gas"),
+        ("blocks[x].phase", "gas"),
+        ("numerics.dx.value", "1"),
+        ("numerics.unknown", "1"),
+        ("", "1"),
+    ];
+    let mut out = String::new();
+    for (k, v) in cases {
+        let err = Case::from_toml_str(GOOD, "good.toml", &[(k.to_string(), v.to_string())])
+            .expect_err(&format!("{k}={v} accepted"));
+        out.push_str(&format!("--set {k}={v}:\n  {err}\n"));
+    }
+    insta::assert_snapshot!(out);
+}
+
+#[test]
+fn overrides_apply() {
+    let o = |k: &str, v: &str| (k.to_string(), v.to_string());
+    let case = Case::from_toml_str(
+        GOOD,
+        "good.toml",
+        &[
+            o("numerics.kernel", "wendland_c2"),
+            o("numerics.dx", "0.025"),
+            o("blocks[1].label", "b1"),
+        ],
+    )
+    .unwrap();
+    assert_eq!(case.numerics.kernel, solver::kernel::KernelKind::WendlandC2);
+    assert_eq!(case.numerics.dx, 0.025);
+    assert_eq!(case.blocks[1].label.as_deref(), Some("b1"));
+}
+
+#[test]
+fn a_case_round_trips_through_toml() {
+    let case = Case::from_toml_str(GOOD, "good.toml", &[]).unwrap();
+    let again = Case::from_toml_str(&case.to_toml(), "again.toml", &[]).unwrap();
+    assert_eq!(case, again);
+}
