@@ -83,6 +83,18 @@ pub enum Side {
     Top,
 }
 
+impl Default for Walls {
+    fn default() -> Self {
+        Walls {
+            sides: Vec::new(),
+            condition: WallCondition::NoSlip,
+            free_slip_sides: Vec::new(),
+            layers: None,
+            clamp_negative_pressure: true,
+        }
+    }
+}
+
 /// Velocity condition at the walls.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -95,7 +107,7 @@ pub enum WallCondition {
 }
 
 /// Walls: layers of dummy particles outside the domain box (Adami, Hu & Adams 2012).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Walls {
     /// Sides that carry a wall; the others are open.
@@ -107,9 +119,18 @@ pub struct Walls {
     /// Sides with free slip even when `condition` is no-slip (e.g. Hysing's side walls).
     #[serde(default)]
     pub free_slip_sides: Vec<Side>,
-    /// Layers of wall particles; default ceil(2·η·1.25) + 1, enough for the support 2h.
+    /// Layers of wall particles; default ceil(2.4 η), enough for the support 2h.
     #[serde(default)]
     pub layers: Option<usize>,
+    /// Clamp the extrapolated wall pressure at zero: a negative p_w pulls free-surface
+    /// particles onto the wall (measured: without it the dry dam break lost a particle
+    /// through the back wall at t = 0.07 s).
+    #[serde(default = "default_true")]
+    pub clamp_negative_pressure: bool,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 /// Equation of state, Zhang et al. 2022 Eq. 8: p = p_r ((ρ/ρ0)^γ − 1) + p0.
@@ -210,6 +231,10 @@ pub struct Block {
     /// Initial velocity [u, v], m/s.
     #[serde(default)]
     pub velocity: [f64; 2],
+    /// Free-surface height of this block's hydrostatic column, m; overrides
+    /// `initial.hydrostatic.surface` (e.g. a reservoir beside shallower tail water).
+    #[serde(default)]
+    pub hydrostatic_surface: Option<f64>,
 }
 
 /// Initial state.
@@ -615,6 +640,15 @@ impl Case {
             }
             for (c, v) in b.velocity.iter().enumerate() {
                 finite(file, &k(&format!("velocity[{c}]")), *v)?;
+            }
+            if let Some(sf) = b.hydrostatic_surface {
+                finite(file, &k("hydrostatic_surface"), sf)?;
+                if self.initial.hydrostatic.is_none() {
+                    return bad(
+                        &k("hydrostatic_surface"),
+                        "needs an [initial.hydrostatic] section naming the liquid".into(),
+                    );
+                }
             }
             let (lo, hi) = b.shape.bounds();
             let (dlo, dhi) = (self.domain.min, self.domain.max);

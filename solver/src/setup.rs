@@ -64,6 +64,7 @@ pub fn build(case: &Case, file: &str) -> Result<(Fluid, Walls), CaseError> {
                 }
                 let rho = match &hydro {
                     Some((col, surface)) => {
+                        let surface = b.hydrostatic_surface.unwrap_or(*surface);
                         let depth = (surface - V2::new(x, y).dot(&up)).max(0.0);
                         eos.density(col.hydrostatic_pressure(gmag, depth))
                     }

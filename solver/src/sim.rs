@@ -487,6 +487,7 @@ impl Simulation {
         let nb = &self.nb_wall_fluid;
         let phases = &self.phases;
         let nw = self.walls.len();
+        let clamp = self.case.walls.clamp_negative_pressure;
         let Walls {
             pos,
             vel,
@@ -516,6 +517,9 @@ impl Simulation {
                 }
                 if sw > 0.0 {
                     *pw = (sp + g.dot(&srho_r)) / sw;
+                    if clamp {
+                        *pw = pw.max(0.0);
+                    }
                     *gv = 2.0 * vel[w] - sv / sw;
                     *act = true;
                 } else {

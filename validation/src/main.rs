@@ -1,2 +1,279 @@
-//! Validation harness (placeholder until the harness lands).
-fn main() {}
+//! `validation`: run the cases, compare with reference data, write results and the report.
+
+use clap::{Args, Parser, Subcommand};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use validation::cases::{self, Generic, Profile};
+use validation::results::{read_results, CaseResult, Status};
+use validation::runner::{self, Job};
+
+#[derive(Parser)]
+#[command(
+    name = "validation",
+    version,
+    about = "Runs the SPH validation cases, checks them against reference data and writes the report"
+)]
+struct Cli {
+    /// Worker threads (default: all cores).
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the registered cases and their profiles.
+    List,
+    /// Run one case: a registered name or the path of a TOML case file.
+    Run(RunArgs),
+    /// Run every case (or one shard of them), then build the report.
+    All(AllArgs),
+    /// Rebuild the report from the results already in the output folder (merges shards).
+    Report(ReportArgs),
+}
+
+#[derive(Args)]
+struct Common {
+    /// Resolution profile.
+    #[arg(long, value_enum, default_value = "standard")]
+    profile: Profile,
+    /// Output folder.
+    #[arg(long, default_value = "reports")]
+    out: PathBuf,
+    /// Override a case key, e.g. --set numerics.kernel=wendland_c2 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_set)]
+    sets: Vec<(String, String)>,
+    /// No progress output.
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// Registered case name or path of a case file.
+    case: String,
+    #[command(flatten)]
+    common: Common,
+}
+
+#[derive(Args)]
+struct AllArgs {
+    #[command(flatten)]
+    common: Common,
+    /// Run only the I-th of N shares of the cases (1-based), e.g. --shard 2/4.
+    #[arg(long, value_parser = parse_shard)]
+    shard: Option<(usize, usize)>,
+}
+
+#[derive(Args)]
+struct ReportArgs {
+    /// Folder with the results.
+    #[arg(long, default_value = "reports")]
+    out: PathBuf,
+}
+
+fn parse_set(s: &str) -> Result<(String, String), String> {
+    let (k, v) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{s}` is not KEY=VALUE (for example numerics.dx=0.01)"))?;
+    if k.trim().is_empty() {
+        return Err(format!("`{s}` has an empty key"));
+    }
+    Ok((k.trim().to_string(), v.trim().to_string()))
+}
+
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let bad = || format!("`{s}` is not a shard I/N with 1 <= I <= N (for example 2/4)");
+    let (i, n) = s.split_once('/').ok_or_else(bad)?;
+    let (i, n): (usize, usize) = (i.parse().map_err(|_| bad())?, n.parse().map_err(|_| bad())?);
+    if n == 0 || i == 0 || i > n {
+        return Err(bad());
+    }
+    Ok((i, n))
+}
+
+fn job_for(name: &str, c: &Common) -> Result<Job<'static>, Box<CaseResult>> {
+    if let Some(reg) = cases::find(name) {
+        let case = reg
+            .load(c.profile, &c.sets)
+            .map_err(|e| Box::new(runner::error_result(reg.name, c.profile, e.to_string())))?;
+        let observer = (reg.observer)(&case);
+        return Ok(Job {
+            name: reg.name.to_string(),
+            profile: c.profile,
+            case,
+            file: reg.file.to_string(),
+            observer,
+        });
+    }
+    let path = Path::new(name);
+    if path.extension().is_some_and(|e| e == "toml") || path.exists() {
+        let case = solver::case::Case::from_file_with_overrides(path, &c.sets)
+            .map_err(|e| Box::new(runner::error_result(name, c.profile, e.to_string())))?;
+        let stem = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("custom")
+            .to_string();
+        return Ok(Job {
+            name: stem,
+            profile: c.profile,
+            case,
+            file: name.to_string(),
+            observer: Box::new(Generic),
+        });
+    }
+    let names: Vec<&str> = cases::registry().iter().map(|r| r.name).collect();
+    Err(Box::new(runner::error_result(
+        name,
+        c.profile,
+        format!(
+            "no case named `{name}` and no such case file; registered cases: {}",
+            names.join(", ")
+        ),
+    )))
+}
+
+fn print_result(r: &CaseResult) {
+    let passed = r.checks.iter().filter(|c| c.pass).count();
+    let what = match r.status {
+        Status::Pass => "pass".to_string(),
+        Status::Fail => "FAIL".to_string(),
+        Status::Diverged => {
+            let d = r
+                .divergence
+                .as_ref()
+                .expect("diverged results carry their divergence");
+            format!(
+                "DIVERGED at step {}, t = {:.6} s, particle {}: {}",
+                d.step, d.time, d.particle, d.reason
+            )
+        }
+        Status::Error => format!("ERROR: {}", r.error.as_deref().unwrap_or("")),
+    };
+    eprintln!(
+        "{:<28} {what}  ({passed}/{} checks, {} particles, {} steps, {:.2e} particle-steps/s, {:.1} s)",
+        r.case,
+        r.checks.len(),
+        r.particles,
+        r.steps,
+        r.particle_steps_per_second,
+        r.wall_seconds
+    );
+    for c in r.checks.iter().filter(|c| !c.pass) {
+        eprintln!(
+            "    failed {}: value {} vs reference {} (tolerance {} {:?})",
+            c.id, c.value, c.reference, c.tolerance, c.tolerance_kind
+        );
+    }
+}
+
+fn exit_for(results: &[CaseResult]) -> ExitCode {
+    let bad: Vec<String> = results
+        .iter()
+        .filter(|r| r.status != Status::Pass)
+        .map(|r| format!("{} ({:?})", r.case, r.status).to_lowercase())
+        .collect();
+    if bad.is_empty() {
+        eprintln!("all {} cases passed", results.len());
+        return ExitCode::SUCCESS;
+    }
+    eprintln!(
+        "{} of {} cases did not pass: {}",
+        bad.len(),
+        results.len(),
+        bad.join(", ")
+    );
+    if results
+        .iter()
+        .any(|r| matches!(r.status, Status::Diverged | Status::Error))
+    {
+        ExitCode::from(2)
+    } else {
+        ExitCode::from(1)
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            eprintln!("error: --threads must be at least 1");
+            return ExitCode::from(2);
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .expect("thread pool is built once");
+    }
+    match cli.command {
+        Command::List => {
+            println!("profiles: quick (tests), standard (default), paper (the paper's resolution)");
+            for r in cases::registry() {
+                println!("{:<28} {}", r.name, r.summary);
+            }
+            ExitCode::SUCCESS
+        }
+        Command::Run(a) => {
+            let result = match job_for(&a.case, &a.common) {
+                Ok(job) => runner::run(job, &a.common.out, a.common.quiet),
+                Err(r) => *r,
+            };
+            print_result(&result);
+            exit_for(std::slice::from_ref(&result))
+        }
+        Command::All(a) => {
+            let names: Vec<&str> = cases::registry().iter().map(|r| r.name).collect();
+            let mine: Vec<&str> = names
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| a.shard.is_none_or(|(i, n)| k % n == i - 1))
+                .map(|(_, n)| *n)
+                .collect();
+            let mut results = Vec::new();
+            for name in mine {
+                let r = match job_for(name, &a.common) {
+                    Ok(job) => runner::run(job, &a.common.out, a.common.quiet),
+                    Err(r) => *r,
+                };
+                print_result(&r);
+                results.push(r);
+            }
+            match read_results(&a.common.out)
+                .and_then(|all| validation::report::write(&a.common.out, &all))
+            {
+                Ok(()) => eprintln!("report: {}", a.common.out.join("index.html").display()),
+                Err(e) => eprintln!(
+                    "error: cannot write the report in {}: {e}",
+                    a.common.out.display()
+                ),
+            }
+            exit_for(&results)
+        }
+        Command::Report(a) => match read_results(&a.out) {
+            Ok(all) if all.is_empty() => {
+                eprintln!("error: no */result.json in {}", a.out.display());
+                ExitCode::from(2)
+            }
+            Ok(all) => match validation::report::write(&a.out, &all) {
+                Ok(()) => {
+                    eprintln!(
+                        "report of {} cases: {}",
+                        all.len(),
+                        a.out.join("index.html").display()
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: cannot write the report in {}: {e}", a.out.display());
+                    ExitCode::from(2)
+                }
+            },
+            Err(e) => {
+                eprintln!("error: cannot read results in {}: {e}", a.out.display());
+                ExitCode::from(2)
+            }
+        },
+    }
+}

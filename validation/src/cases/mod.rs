@@ -1,0 +1,148 @@
+//! The case registry: every case the harness runs, its profiles and its observer.
+//!
+//! A case is a TOML file in `validation/cases/` (embedded in the binary, so the harness runs
+//! from anywhere), a variant (e.g. the kernel), overrides per profile, and an observer that
+//! records probes over time and turns them into checks.
+
+pub mod dam_break;
+
+use crate::results::Check;
+use solver::case::Case;
+use solver::sim::Simulation;
+
+/// Resolution and length of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Profile {
+    /// For tests: all quick runs together well under 5 minutes on 2 cores.
+    Quick,
+    /// The default: resolved enough that the checks mean something.
+    Standard,
+    /// The paper's particle counts, Δt and end times.
+    Paper,
+}
+
+impl Profile {
+    /// Name used in results.
+    pub fn name(self) -> &'static str {
+        match self {
+            Profile::Quick => "quick",
+            Profile::Standard => "standard",
+            Profile::Paper => "paper",
+        }
+    }
+}
+
+/// Probes over time, as a table with `t` first.
+#[derive(Debug, Clone, Default)]
+pub struct Series {
+    /// Column names, `t` first.
+    pub columns: Vec<String>,
+    /// Rows of values.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Series {
+    /// The column named `name`.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let k = self.columns.iter().position(|c| c == name)?;
+        Some(self.rows.iter().map(|r| r[k]).collect())
+    }
+}
+
+/// Records what a case measures and turns it into checks.
+pub trait Observer {
+    /// Names of the probe columns (without `t`).
+    fn columns(&self) -> Vec<String>;
+    /// Probe values now (one per column).
+    fn sample(&mut self, sim: &Simulation) -> Vec<f64>;
+    /// Times at which [`Observer::at_time`] is called and a snapshot written, s.
+    fn snapshot_times(&self) -> Vec<f64> {
+        Vec::new()
+    }
+    /// Called at the first step at or after each snapshot time.
+    fn at_time(&mut self, _target: f64, _sim: &Simulation) {}
+    /// The checks, from the recorded series and snapshots.
+    fn checks(&self, series: &Series) -> Vec<Check>;
+    /// Case-specific data for the report.
+    fn extra(&self) -> serde_json::Value {
+        serde_json::Value::Null
+    }
+}
+
+/// A registered case.
+pub struct Registered {
+    /// Name, also the output folder.
+    pub name: &'static str,
+    /// One line for `list`.
+    pub summary: &'static str,
+    /// Name of the embedded case file.
+    pub file: &'static str,
+    /// Its text.
+    pub toml: &'static str,
+    /// Overrides that make this variant (e.g. the kernel).
+    pub variant: Vec<(String, String)>,
+    /// Overrides per profile.
+    pub profile: fn(Profile) -> Vec<(String, String)>,
+    /// Builds the observer for a loaded case.
+    pub observer: fn(&Case) -> Box<dyn Observer>,
+}
+
+impl Registered {
+    /// The case with variant and profile overrides and the user's `--set`s applied, in that
+    /// order.
+    pub fn load(
+        &self,
+        profile: Profile,
+        sets: &[(String, String)],
+    ) -> Result<Case, solver::error::CaseError> {
+        let mut o = self.variant.clone();
+        o.extend((self.profile)(profile));
+        o.extend(sets.iter().cloned());
+        Case::from_toml_str(self.toml, self.file, &o)
+    }
+}
+
+/// Shorthand for an override pair.
+pub fn set(k: &str, v: impl ToString) -> (String, String) {
+    (k.to_string(), v.to_string())
+}
+
+/// Every registered case, in report order.
+pub fn registry() -> Vec<Registered> {
+    let mut r = Vec::new();
+    r.extend(dam_break::register());
+    r
+}
+
+/// A case by name.
+pub fn find(name: &str) -> Option<Registered> {
+    registry().into_iter().find(|c| c.name == name)
+}
+
+/// Observer for a case file that is not registered: energy and momentum over time, no checks.
+pub struct Generic;
+
+impl Observer for Generic {
+    fn columns(&self) -> Vec<String> {
+        [
+            "kinetic_energy",
+            "momentum_x",
+            "momentum_y",
+            "max_speed",
+            "mean_density",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    }
+    fn sample(&mut self, sim: &Simulation) -> Vec<f64> {
+        let f = &sim.fluid;
+        let p = f.momentum();
+        let vmax = f.vel.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        let rho = f.rho.iter().sum::<f64>() / f.len().max(1) as f64;
+        vec![f.kinetic_energy(), p.x, p.y, vmax, rho]
+    }
+    fn checks(&self, _series: &Series) -> Vec<Check> {
+        Vec::new()
+    }
+}

@@ -1,0 +1,210 @@
+//! The results contract: `OUT/<case>/result.json`, `OUT/summary.json`.
+
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// How a tolerance is applied.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ToleranceKind {
+    /// |value − reference| ≤ tolerance.
+    Abs,
+    /// |value − reference| ≤ tolerance · |reference|.
+    Rel,
+}
+
+/// One metric compared with its reference.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Check {
+    /// Stable identifier, e.g. `bore_x@t=0.28`.
+    pub id: String,
+    /// What is measured.
+    pub metric: String,
+    /// Simulated time the value refers to, s (none for whole-run metrics).
+    pub at: Option<f64>,
+    /// Measured value.
+    pub value: f64,
+    /// Reference value.
+    pub reference: f64,
+    /// Tolerance.
+    pub tolerance: f64,
+    /// Absolute or relative.
+    pub tolerance_kind: ToleranceKind,
+    /// Unit of value and reference ("-" if dimensionless).
+    pub unit: String,
+    /// Where the reference comes from (citation or file).
+    pub source: String,
+    /// Why the tolerance is what it is.
+    pub basis: String,
+    /// Whether the value lies within the tolerance of the reference.
+    pub pass: bool,
+}
+
+impl Check {
+    /// A check whose `pass` follows from the numbers (NaN never passes).
+    pub fn new(
+        id: impl Into<String>,
+        metric: impl Into<String>,
+        at: Option<f64>,
+        value: f64,
+        reference: f64,
+        tolerance: f64,
+        tolerance_kind: ToleranceKind,
+        unit: impl Into<String>,
+        source: impl Into<String>,
+        basis: impl Into<String>,
+    ) -> Check {
+        let err = (value - reference).abs();
+        let bound = match tolerance_kind {
+            ToleranceKind::Abs => tolerance,
+            ToleranceKind::Rel => tolerance * reference.abs(),
+        };
+        Check {
+            id: id.into(),
+            metric: metric.into(),
+            at,
+            value,
+            reference,
+            tolerance,
+            tolerance_kind,
+            unit: unit.into(),
+            source: source.into(),
+            basis: basis.into(),
+            pass: err <= bound,
+        }
+    }
+}
+
+/// Outcome of a case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Ran to the end and every check passed.
+    Pass,
+    /// Ran to the end and at least one check failed.
+    Fail,
+    /// Stopped by a health check.
+    Diverged,
+    /// Could not start (bad case file, set-up error, I/O).
+    Error,
+}
+
+/// Where and why a run blew up.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Divergence {
+    /// Step number.
+    pub step: u64,
+    /// Simulated time, s.
+    pub time: f64,
+    /// Particle id.
+    pub particle: u32,
+    /// Reason.
+    pub reason: String,
+    /// File of the last good snapshot, relative to the case folder.
+    pub last_good_snapshot: Option<String>,
+}
+
+/// One case's result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseResult {
+    /// Registered case name (or the file stem of a custom case).
+    pub case: String,
+    /// Profile.
+    pub profile: String,
+    /// Outcome.
+    pub status: Status,
+    /// Fluid particles.
+    pub particles: usize,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time reached, s.
+    pub sim_time: f64,
+    /// Wall-clock time of the whole case, s.
+    pub wall_seconds: f64,
+    /// Particle-steps per second of stepping (output excluded).
+    pub particle_steps_per_second: f64,
+    /// Neighbour passes over the fluid per step.
+    pub force_passes_per_step: usize,
+    /// Mean fluid neighbours per particle at the end.
+    pub neighbours_per_particle: f64,
+    /// Rayon threads.
+    pub threads: usize,
+    /// Commit of the code that ran.
+    pub git_commit: String,
+    /// Kernel used.
+    pub kernel: String,
+    /// How many steps each Δt limit governed (name → steps).
+    pub dt_governing: std::collections::BTreeMap<String, u64>,
+    /// Smallest and largest Δt taken, s.
+    pub dt_range: [f64; 2],
+    /// The checks.
+    pub checks: Vec<Check>,
+    /// Divergence details when `status` is diverged.
+    pub divergence: Option<Divergence>,
+    /// Error message when `status` is error.
+    pub error: Option<String>,
+    /// Case-specific data for the report (profiles, curves).
+    #[serde(default)]
+    pub extra: serde_json::Value,
+}
+
+/// All cases of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Profile(s) present.
+    pub profile: String,
+    /// Commit.
+    pub git_commit: String,
+    /// Cases, in registry order.
+    pub cases: Vec<CaseResult>,
+}
+
+/// Writes `bytes` to `path` through a temporary file and a rename, so a reader never sees a
+/// half-written file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir)?;
+    let tmp = dir.join(format!(
+        ".{}.tmp{}",
+        path.file_name().and_then(|s| s.to_str()).unwrap_or("out"),
+        std::process::id()
+    ));
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(&tmp, path)
+}
+
+/// Reads every `*/result.json` under `dir`.
+pub fn read_results(dir: &Path) -> std::io::Result<Vec<CaseResult>> {
+    let mut out = Vec::new();
+    let mut entries: Vec<_> = std::fs::read_dir(dir)?.filter_map(|e| e.ok()).collect();
+    entries.sort_by_key(|e| e.file_name());
+    for e in entries {
+        let p = e.path().join("result.json");
+        if p.is_file() {
+            let text = std::fs::read_to_string(&p)?;
+            let r: CaseResult = serde_json::from_str(&text).map_err(|err| {
+                std::io::Error::new(
+                    std::io::ErrorKind::InvalidData,
+                    format!("{}: {err}", p.display()),
+                )
+            })?;
+            out.push(r);
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pass_follows_from_the_numbers() {
+        let c = |v: f64, k| Check::new("x", "m", None, v, 10.0, 0.1, k, "m", "s", "b").pass;
+        assert!(!c(10.9, ToleranceKind::Abs));
+        assert!(c(10.05, ToleranceKind::Abs));
+        assert!(c(10.9, ToleranceKind::Rel));
+        assert!(!c(11.1, ToleranceKind::Rel));
+        assert!(!c(f64::NAN, ToleranceKind::Rel));
+    }
+}

@@ -1,0 +1,181 @@
+//! The quick profile end to end: `validation all --profile quick` writes a result for every
+//! registered case and a summary, in the results contract; the summaries are snapshotted.
+
+use std::path::Path;
+use std::process::Command;
+
+fn run_quick(out: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_validation"))
+        .args(["all", "--profile", "quick", "--quiet", "--out"])
+        .arg(out)
+        .output()
+        .expect("the validation binary runs")
+}
+
+fn round(v: f64, sig: i32) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let m = 10f64.powi(sig - 1 - v.abs().log10().floor() as i32);
+    (v * m).round() / m
+}
+
+#[test]
+fn quick_profile_writes_every_result_and_the_summary() {
+    let out = std::env::temp_dir().join(format!("validation-quick-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let o = run_quick(&out);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    // Exit code 0 (all pass), 1 (a check failed) or 2 (a case diverged or errored): all are
+    // reported outcomes; a crash is not.
+    assert!(matches!(o.status.code(), Some(0..=2)), "crashed: {stderr}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let cases = summary["cases"].as_array().unwrap();
+    let names: Vec<&str> = validation::cases::registry()
+        .iter()
+        .map(|r| r.name)
+        .collect();
+    assert_eq!(cases.len(), names.len(), "{stderr}");
+    let mut snap = String::new();
+    for (c, name) in cases.iter().zip(&names) {
+        assert_eq!(c["case"], *name);
+        for key in [
+            "case",
+            "profile",
+            "status",
+            "particles",
+            "steps",
+            "sim_time",
+            "wall_seconds",
+            "particle_steps_per_second",
+            "threads",
+            "git_commit",
+            "checks",
+        ] {
+            assert!(c.get(key).is_some(), "{name}: no `{key}`");
+        }
+        for k in c["checks"].as_array().unwrap() {
+            for key in [
+                "id",
+                "metric",
+                "at",
+                "value",
+                "reference",
+                "tolerance",
+                "tolerance_kind",
+                "unit",
+                "source",
+                "pass",
+            ] {
+                assert!(k.get(key).is_some(), "{name}: check without `{key}`");
+            }
+        }
+        let dir = out.join(name);
+        assert!(
+            dir.join("result.json").is_file() && dir.join("series.csv").is_file(),
+            "{name}"
+        );
+        assert!(
+            dir.join("snapshot_t0.csv").is_file(),
+            "{name}: no initial snapshot"
+        );
+        // Rounded summary for the regression snapshot (throughput and wall time excluded:
+        // they are measurements of the machine, not of the physics).
+        snap.push_str(&format!(
+            "{name}: {} particles={} steps={} t={}\n",
+            c["status"].as_str().unwrap(),
+            c["particles"],
+            c["steps"],
+            round(c["sim_time"].as_f64().unwrap(), 4)
+        ));
+        for k in c["checks"].as_array().unwrap() {
+            snap.push_str(&format!(
+                "  {} = {} (ref {} ± {} {}) {}\n",
+                k["id"].as_str().unwrap(),
+                round(k["value"].as_f64().unwrap_or(f64::NAN), 3),
+                round(k["reference"].as_f64().unwrap(), 3),
+                round(k["tolerance"].as_f64().unwrap(), 3),
+                k["tolerance_kind"].as_str().unwrap(),
+                if k["pass"].as_bool().unwrap() {
+                    "pass"
+                } else {
+                    "FAIL"
+                }
+            ));
+        }
+        if let Some(d) = c["divergence"].as_object() {
+            snap.push_str(&format!(
+                "  diverged at step {} ({})\n",
+                d["step"],
+                d["reason"].as_str().unwrap_or("")
+            ));
+        }
+    }
+    assert!(out.join("index.html").is_file());
+    insta::assert_snapshot!(snap);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn an_unknown_case_is_an_error_result_naming_the_registered_ones() {
+    let out = std::env::temp_dir().join(format!("validation-unknown-{}", std::process::id()));
+    let o = Command::new(env!("CARGO_BIN_EXE_validation"))
+        .args(["run", "no-such-case", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("no case named `no-such-case`") && stderr.contains("dam-break-wet"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn bad_arguments_are_refused_with_a_message() {
+    for (args, expect) in [
+        (vec!["all", "--shard", "3/2"], "is not a shard I/N"),
+        (vec!["all", "--shard", "x"], "is not a shard I/N"),
+        (
+            vec!["run", "dam-break-dry", "--set", "numerics.dx"],
+            "is not KEY=VALUE",
+        ),
+        (
+            vec!["run", "dam-break-dry", "--profile", "huge"],
+            "invalid value 'huge'",
+        ),
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_validation"))
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(!o.status.success(), "{args:?} accepted");
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(stderr.contains(expect), "{args:?}: {stderr}");
+    }
+}
+
+#[test]
+fn a_bad_set_value_is_an_error_result_naming_the_key() {
+    let out = std::env::temp_dir().join(format!("validation-badset-{}", std::process::id()));
+    let o = Command::new(env!("CARGO_BIN_EXE_validation"))
+        .args([
+            "run",
+            "dam-break-dry",
+            "--quiet",
+            "--set",
+            "numerics.dx=-1",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("key `numerics.dx`: must be greater than zero, got -1"),
+        "{stderr}"
+    );
+}
