@@ -409,6 +409,9 @@ pub struct Physics {
     /// The optional buoyancy term of Eq. 6.
     #[serde(default)]
     pub explicit_buoyancy: Option<ExplicitBuoyancy>,
+    /// Surface-tension model, if any (`[physics.surface_tension]`, see `crate::surface`).
+    #[serde(default)]
+    pub surface_tension: Option<crate::surface::SurfaceTension>,
 }
 
 /// Health checks.
@@ -720,6 +723,35 @@ impl Case {
                     "physics.explicit_buoyancy.liquid",
                     format!("no phase named `{}`", b.liquid),
                 );
+            }
+        }
+        if let Some(st) = &self.physics.surface_tension {
+            match st {
+                crate::surface::SurfaceTension::Zhang2022(p) => {
+                    let k = "physics.surface_tension";
+                    non_negative(file, &format!("{k}.sigma"), p.sigma)?;
+                    positive(file, &format!("{k}.c"), p.c)?;
+                    positive(
+                        file,
+                        &format!("{k}.free_surface_threshold"),
+                        p.free_surface_threshold,
+                    )?;
+                    if p.free_surface_threshold >= 1.0 {
+                        return bad(
+                            &format!("{k}.free_surface_threshold"),
+                            format!("must be below 1, got {}", p.free_surface_threshold),
+                        );
+                    }
+                    if p.min_fit_points < 3 {
+                        return bad(
+                            &format!("{k}.min_fit_points"),
+                            format!(
+                                "a quadratic needs at least 3 points, got {}",
+                                p.min_fit_points
+                            ),
+                        );
+                    }
+                }
             }
         }
         if let Some(h) = &self.initial.hydrostatic {

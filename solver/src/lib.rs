@@ -10,6 +10,7 @@
 //! * [`neighbours`]: cell-linked list with counting sort, parallel neighbour lists;
 //! * [`eos`]: the per-phase EOS of Eq. 8;
 //! * [`sim`]: the scheme (Eqs. 4-6), walls, time integration and health checks;
+//! * [`surface`]: surface-tension models, the paper's `zhang2022` (Eqs. 7, 11-16);
 //! * [`timestep`]: the time-step limits.
 //!
 //! ```
@@ -57,4 +58,5 @@ pub mod neighbours;
 pub mod particles;
 pub mod setup;
 pub mod sim;
+pub mod surface;
 pub mod timestep;

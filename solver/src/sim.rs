@@ -37,6 +37,7 @@ use crate::kernel::{Kernel, KernelKind};
 use crate::neighbours::{grid_neighbours, CellGrid, ChunkedLists};
 use crate::particles::{Fluid, PermuteScratch, Walls, V2};
 use crate::setup;
+use crate::surface::{zhang2022, Interface, SurfaceState, SurfaceTension};
 use crate::timestep::{DtLimits, Governing, StateExtremes};
 use rayon::prelude::*;
 
@@ -81,6 +82,11 @@ pub struct Simulation {
     pub last_dt: f64,
     /// Sound speed of each fluid particle this step, m/s (derived from ρ).
     pub sound_speed: Vec<f64>,
+    /// Interface flags, curvature, normals and surface-tension accelerations of this step.
+    pub surface: SurfaceState,
+    surface_scratch: zhang2022::Scratch,
+    /// Position divergence of a full lattice for this kernel and η (free-surface detection).
+    div_full: f64,
     gravity: V2,
     buoyancy: Option<(u8, f64)>,
     grid_lo: V2,
@@ -136,6 +142,11 @@ impl Simulation {
             last_limits: DtLimits::default(),
             last_dt: 0.0,
             sound_speed: Vec::new(),
+            surface: SurfaceState::default(),
+            surface_scratch: zhang2022::Scratch::default(),
+            div_full: crate::with_kernel!(case.numerics.kernel, K => {
+                zhang2022::full_lattice_divergence::<K>(case.numerics.dx, case.numerics.eta)
+            }),
             gravity: V2::from(case.physics.gravity),
             buoyancy,
             grid_lo,
@@ -286,6 +297,12 @@ impl Simulation {
     pub fn limits(&self) -> DtLimits {
         let f = &self.fluid;
         let phases = &self.phases;
+        let sigma = self
+            .case
+            .physics
+            .surface_tension
+            .as_ref()
+            .map_or(0.0, |s| s.sigma());
         let ext = (0..f.len())
             .into_par_iter()
             .with_min_len(2048)
@@ -302,6 +319,16 @@ impl Simulation {
                     let a = f.acc[i].norm();
                     if a > 0.0 {
                         e.body_force = e.body_force.min((h / a).sqrt());
+                    }
+                    if sigma > 0.0
+                        && matches!(
+                            self.surface.flag.get(i),
+                            Some(Interface::Interface | Interface::FreeSurface)
+                        )
+                    {
+                        let cap =
+                            (f.rho[i] * h * h * h / (2.0 * std::f64::consts::PI * sigma)).sqrt();
+                        e.capillary = e.capillary.min(cap);
                     }
                     e
                 },
@@ -387,6 +414,7 @@ impl Simulation {
         self.update_pressure();
         crate::with_kernel!(kernel, K => {
             self.extrapolate_walls::<K>();
+            self.surface_tension::<K>();
             if self.case.numerics.viscosity == Viscosity::Zhang2022 {
                 self.strain_rate::<K>();
             }
@@ -538,6 +566,22 @@ impl Simulation {
         });
     }
 
+    fn surface_tension<K: Kernel>(&mut self) {
+        match &self.case.physics.surface_tension {
+            None => {}
+            Some(SurfaceTension::Zhang2022(p)) => zhang2022::compute::<K>(
+                p,
+                &self.fluid,
+                &self.nb_fluid,
+                &self.nb_wall,
+                &self.walls,
+                self.div_full,
+                &mut self.surface,
+                &mut self.surface_scratch,
+            ),
+        }
+    }
+
     fn strain_rate<K: Kernel>(&mut self) {
         let nb = &self.nb_fluid;
         let nbw = &self.nb_wall;
@@ -597,6 +641,12 @@ impl Simulation {
         let delta = self.case.numerics.density_diffusion;
         let g = self.gravity;
         let buoy = self.buoyancy;
+        let st_accel: Option<&[V2]> = self
+            .case
+            .physics
+            .surface_tension
+            .as_ref()
+            .map(|_| &self.surface.accel[..]);
         let Fluid {
             pos,
             vel,
@@ -705,6 +755,9 @@ impl Simulation {
                     }
                 }
                 ai += g;
+                if let Some(st) = st_accel {
+                    ai += st[i];
+                }
                 if let Some((liq, rho_l)) = buoy {
                     if phi != liq {
                         ai -= ((rho_l - rhoi) / rho_l) * g;

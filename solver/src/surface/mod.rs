@@ -1,0 +1,85 @@
+//! Surface-tension models and the per-particle interface state they produce.
+//!
+//! | `physics.surface_tension.model` | module | reference |
+//! |---|---|---|
+//! | `zhang2022` | [`zhang2022`] | Zhang et al. 2022, Energies 15:7132, Eqs. 7, 11-16 |
+//!
+//! Every model fills a [`SurfaceState`]: for each fluid particle its interface flag, the
+//! curvature κ (1/m), the unit normal n and the surface-tension acceleration f_S/ρ (m/s²),
+//! which the momentum equation adds (Eq. 4).
+
+pub mod zhang2022;
+
+use crate::particles::V2;
+use serde::{Deserialize, Serialize};
+
+/// Surface-tension settings of a case (`[physics.surface_tension]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SurfaceTension {
+    /// The particle-scale model of Zhang et al. 2022.
+    Zhang2022(zhang2022::Params),
+}
+
+impl SurfaceTension {
+    /// Surface-tension coefficient σ, N/m.
+    pub fn sigma(&self) -> f64 {
+        match self {
+            SurfaceTension::Zhang2022(p) => p.sigma,
+        }
+    }
+
+    /// Model name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            SurfaceTension::Zhang2022(_) => "zhang2022",
+        }
+    }
+}
+
+/// Interface classification of a particle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[repr(u8)]
+pub enum Interface {
+    /// Not on an interface.
+    #[default]
+    Bulk = 0,
+    /// On an interface with another phase (Eq. 11) and carrying a force.
+    Interface = 1,
+    /// On a free surface (single-phase side against void) and carrying a force.
+    FreeSurface = 2,
+    /// On an interface, but its local curve could not be fitted (too few interface
+    /// neighbours or a degenerate fit): no force.
+    NoFit = 3,
+}
+
+/// Per-particle results of the surface-tension stage, in the fluid store's current order.
+#[derive(Debug, Clone, Default)]
+pub struct SurfaceState {
+    /// Classification.
+    pub flag: Vec<Interface>,
+    /// Curvature κ, 1/m (0 where not fitted).
+    pub kappa: Vec<f64>,
+    /// Unit normal the force acts along.
+    pub normal: Vec<V2>,
+    /// Surface-tension acceleration f_S/ρ, m/s².
+    pub accel: Vec<V2>,
+    /// Local band thickness ℓ used in the normalisation, m.
+    pub band: Vec<f64>,
+}
+
+impl SurfaceState {
+    /// Resizes every column to n, zeroed.
+    pub fn reset(&mut self, n: usize) {
+        self.flag.clear();
+        self.flag.resize(n, Interface::Bulk);
+        self.kappa.clear();
+        self.kappa.resize(n, 0.0);
+        self.normal.clear();
+        self.normal.resize(n, V2::zeros());
+        self.accel.clear();
+        self.accel.resize(n, V2::zeros());
+        self.band.clear();
+        self.band.resize(n, 0.0);
+    }
+}

@@ -1,0 +1,500 @@
+//! The particle-scale surface-tension force of Zhang et al. 2022 (Energies 15:7132),
+//! Eqs. 7 and 11-16, read as a recipe (`docs/model.md`, "Surface tension").
+//!
+//! 1. **Interface index (Eq. 11).** Particle i is an interface particle when a particle of
+//!    another phase lies within c·h_i (`c`, default 1). With `free_surface = true`, a particle
+//!    with no other phase near it is a free-surface particle when its position divergence
+//!    ∇·r = −Σ_j V_j r_ij·∇_iW_ij falls below `free_surface_threshold` times the value of a
+//!    full lattice (the void is then the other side).
+//! 2. **Local curve (Eqs. 12-13, 16).** Through i and its interface neighbours of the same
+//!    phase (within its support), a weighted least-squares quadratic y = a0 + a1 s + a2 s² in
+//!    a local frame (s along the principal direction of the points, y across it; weights
+//!    (1 − (r/2h)²)²). At the particle: tangent ∝ (1, a1), curvature κ = 2|a2|/(1 + a1²)^(3/2),
+//!    normal along d²g/ds², i.e. towards the centre of curvature. Fewer than
+//!    `min_fit_points` points, or a degenerate fit: flag [`Interface::NoFit`], no force.
+//! 3. **Orientation (Eqs. 14-15).** `geometric`: n points to the centre of curvature.
+//!    `density_gradient`: n is flipped to agree with ∇ρ_i = Σ_j (x_j − x_i)(ρ_i − ρ_j) (Eq. 15
+//!    relabelled for particle i; as written it points to the lighter side); against void, the
+//!    lighter side is −Σ_j V_j ∇_iW_ij.
+//! 4. **Magnitude (Eq. 7).** f_S = 2 δ_S σ κ n, with 2δ_S read as the surface delta of one side
+//!    of the interface: each side's band of interface particles (one or two layers, paper
+//!    Figure 1) carries half of σκ per unit length on a two-phase interface, and all of it on
+//!    a free surface. Per unit volume f_i = σ κ_i n_i / (n_sides ℓ_i), with ℓ_i the local
+//!    thickness of the particle's band: ℓ_i = Σ_j V_j w(s_j) / ∫w ds over the band particles
+//!    (w(s) = (1 − (s/2h)²)², ∫w ds = 32h/15). Then Σ over a strip of both bands of V_i f_i
+//!    equals σκ times the strip's length: the Laplace jump σ/R in 2D.
+//! 5. **Spreading (Section 5).** `spreading = "kernel"` distributes each particle's force
+//!    F_j = V_j f_j over its neighbours with weights V_i w_ij / Σ_k V_k w_kj: conservative,
+//!    Σ_i F̃_i = Σ_j F_j. `none` leaves the force on the interface particles.
+//!
+//! Units: σ N/m, κ 1/m, f_S/ρ m/s².
+
+use super::{Interface, SurfaceState};
+use crate::kernel::Kernel;
+use crate::neighbours::{CellGrid, ChunkedLists};
+use crate::particles::{Fluid, Walls, V2};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// How the sign of the normal is chosen (Eqs. 14-15 or the curve's own).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum NormalSign {
+    /// Towards the centre of curvature of the fitted curve.
+    #[default]
+    Geometric,
+    /// Along the density gradient of Eq. 15 (towards the lighter side), Eq. 14.
+    DensityGradient,
+}
+
+/// How the force is distributed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Spreading {
+    /// On the interface particles only.
+    #[default]
+    None,
+    /// Conservatively over each interface particle's neighbours.
+    Kernel,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn yes() -> bool {
+    true
+}
+fn threshold() -> f64 {
+    0.75
+}
+fn min_points() -> usize {
+    4
+}
+fn fit_radius() -> f64 {
+    5.0
+}
+
+/// Parameters of the model (`[physics.surface_tension]` with `model = "zhang2022"`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    /// Surface-tension coefficient σ, N/m.
+    pub sigma: f64,
+    /// Coefficient c of the interface index, Eq. 11 (dimensionless).
+    #[serde(default = "one")]
+    pub c: f64,
+    /// Orientation rule.
+    #[serde(default)]
+    pub normal_sign: NormalSign,
+    /// Detect free-surface particles (single-phase drops).
+    #[serde(default = "yes")]
+    pub free_surface: bool,
+    /// Fraction of the full-lattice position divergence below which a particle is on a free
+    /// surface (dimensionless).
+    #[serde(default = "threshold")]
+    pub free_surface_threshold: f64,
+    /// Fewest points (the particle included) for a curve fit.
+    #[serde(default = "min_points")]
+    pub min_fit_points: usize,
+    /// Radius of the curve fit, in units of the particle's h: the interface particles of the
+    /// same phase within this distance are fitted. A lattice-cut interface is a staircase
+    /// with steps of Δx/2; the fit must span several steps to see the curve, not the stairs.
+    /// Measured on lattice drops (solver/tests/surface_tension.rs): at 2h the mean curvature
+    /// was off by 158 %, at 4h by 3.5 % with a 29 % spread, at 5h by 0.3-7.8 % (R/Δx = 12.5
+    /// to 35) with a 10-44 % spread.
+    #[serde(default = "fit_radius")]
+    pub fit_radius: f64,
+    /// Force distribution.
+    #[serde(default)]
+    pub spreading: Spreading,
+}
+
+#[inline(always)]
+fn bump(r: f64, h: f64) -> f64 {
+    let q = r / (2.0 * h);
+    if q >= 1.0 {
+        0.0
+    } else {
+        let t = 1.0 - q * q;
+        t * t
+    }
+}
+
+/// Position divergence −Σ_j V_j r_ij·∇_iW_ij of a particle in a full square lattice of
+/// spacing dx with h = η dx (2 in the continuum for a kernel that vanishes at its edge).
+pub fn full_lattice_divergence<K: Kernel>(dx: f64, eta: f64) -> f64 {
+    let h = eta * dx;
+    let n = (2.0 * eta).ceil() as i64 + 1;
+    let mut s = 0.0;
+    for i in -n..=n {
+        for j in -n..=n {
+            if i == 0 && j == 0 {
+                continue;
+            }
+            let r = ((i * i + j * j) as f64).sqrt() * dx;
+            if r <= 2.0 * h {
+                s -= dx * dx * K::grad_factor(r, h) * r * r;
+            }
+        }
+    }
+    s
+}
+
+/// Scratch reused between steps.
+#[derive(Debug, Clone, Default)]
+pub struct Scratch {
+    lighter: Vec<V2>,
+    spread_norm: Vec<f64>,
+    force: Vec<V2>,
+    /// Indices of the interface particles, then sorted by the fit grid.
+    members: Vec<u32>,
+    member_pos: Vec<V2>,
+    keys: Vec<u32>,
+    perm: Vec<u32>,
+    grid: CellGrid,
+}
+
+/// Runs the model: fills `state` for the current particle order.
+pub fn compute<K: Kernel>(
+    prm: &Params,
+    fluid: &Fluid,
+    nb: &ChunkedLists,
+    nbw: &ChunkedLists,
+    walls: &Walls,
+    div_full: f64,
+    state: &mut SurfaceState,
+    scratch: &mut Scratch,
+) {
+    let n = fluid.len();
+    state.reset(n);
+    scratch.lighter.clear();
+    scratch.lighter.resize(n, V2::zeros());
+    let Fluid {
+        pos,
+        rho,
+        mass,
+        h,
+        phase,
+        ..
+    } = fluid;
+    // Pass A: classification and the lighter-side direction.
+    state
+        .flag
+        .par_iter_mut()
+        .zip(scratch.lighter.par_iter_mut())
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(i, (flag, light))| {
+            let (xi, hi, phi, rhoi) = (pos[i], h[i], phase[i], rho[i]);
+            let reach = prm.c * hi;
+            let mut other = false;
+            let mut grad = V2::zeros();
+            let mut div = 0.0;
+            let mut kernel_sum = V2::zeros();
+            for &j in nb.get(i) {
+                let j = j as usize;
+                let d = pos[j] - xi;
+                let r2 = d.norm_squared();
+                if phase[j] != phi && r2 <= reach * reach {
+                    other = true;
+                }
+                grad += d * (rhoi - rho[j]);
+                let r = r2.sqrt();
+                let fw = K::grad_factor(r, 0.5 * (hi + h[j]));
+                let vj = mass[j] / rho[j];
+                div -= vj * fw * r2;
+                kernel_sum += vj * fw * (-d);
+            }
+            for &w in nbw.get(i) {
+                let w = w as usize;
+                let d = walls.pos[w] - xi;
+                let r2 = d.norm_squared();
+                let fw = K::grad_factor(r2.sqrt(), hi);
+                div -= walls.volume[w] * fw * r2;
+                kernel_sum += walls.volume[w] * fw * (-d);
+            }
+            if other {
+                *flag = Interface::Interface;
+                *light = grad;
+            } else if prm.free_surface && div < prm.free_surface_threshold * div_full {
+                *flag = Interface::FreeSurface;
+                // Σ V_j ∇_iW_ij points into the fluid; the void (lighter) is opposite.
+                *light = -kernel_sum;
+            }
+        });
+    // Interface particles on a grid of their own, for the wider fit stencil.
+    scratch.members.clear();
+    scratch.members.extend((0..n as u32).filter(|&i| {
+        matches!(
+            state.flag[i as usize],
+            Interface::Interface | Interface::FreeSurface
+        )
+    }));
+    scratch.member_pos.clear();
+    scratch
+        .member_pos
+        .extend(scratch.members.iter().map(|&i| pos[i as usize]));
+    if scratch.members.is_empty() {
+        return;
+    }
+    let hmax = scratch
+        .members
+        .iter()
+        .map(|&i| h[i as usize])
+        .fold(0.0, f64::max);
+    let (lo, hi) = scratch.member_pos.iter().fold(
+        (V2::repeat(f64::INFINITY), V2::repeat(f64::NEG_INFINITY)),
+        |(a, b), p| (a.inf(p), b.sup(p)),
+    );
+    let reach = prm.fit_radius * hmax;
+    scratch
+        .grid
+        .reshape(lo - V2::repeat(reach), hi + V2::repeat(reach), reach);
+    scratch
+        .grid
+        .sort(&scratch.member_pos, &mut scratch.keys, &mut scratch.perm);
+    let sorted: Vec<u32> = scratch
+        .perm
+        .iter()
+        .map(|&k| scratch.members[k as usize])
+        .collect();
+    let grid = &scratch.grid;
+    // Pass B: local curve, curvature, normal, band thickness, force.
+    let flags = &state.flag;
+    let lighter = &scratch.lighter;
+    let sigma = prm.sigma;
+    let fit_r = prm.fit_radius;
+    state
+        .kappa
+        .par_iter_mut()
+        .zip(state.normal.par_iter_mut())
+        .zip(state.accel.par_iter_mut().zip(state.band.par_iter_mut()))
+        .enumerate()
+        .with_min_len(64)
+        .for_each(|(i, ((kappa, normal), (accel, band)))| {
+            let fl = flags[i];
+            if !matches!(fl, Interface::Interface | Interface::FreeSurface) {
+                return;
+            }
+            let (xi, hi, phi) = (pos[i], h[i], phase[i]);
+            let rfit = fit_r * hi;
+            let hw = 0.5 * rfit; // bump(r, hw) vanishes at r = rfit
+                                 // Same-phase interface particles within the fit radius, i excluded.
+            let mut pts: Vec<(usize, V2)> = Vec::with_capacity(32);
+            grid.for_each_candidate_range(xi, |range| {
+                for k in range {
+                    let j = sorted[k] as usize;
+                    if j != i && phase[j] == phi {
+                        let d = pos[j] - xi;
+                        if d.norm_squared() < rfit * rfit {
+                            pts.push((j, d));
+                        }
+                    }
+                }
+            });
+            if pts.len() + 1 < prm.min_fit_points {
+                *kappa = f64::NAN;
+                return;
+            }
+            // Principal direction of the points around i (i included), weighted.
+            let (mut sw, mut c) = (1.0, V2::zeros());
+            for (_, d) in &pts {
+                let w = bump(d.norm(), hw);
+                sw += w;
+                c += w * d;
+            }
+            let c = c / sw;
+            let (mut cxx, mut cxy, mut cyy) = (c.x * c.x, c.x * c.y, c.y * c.y);
+            for (_, d) in &pts {
+                let w = bump(d.norm(), hw);
+                let e = d - c;
+                cxx += w * e.x * e.x;
+                cxy += w * e.x * e.y;
+                cyy += w * e.y * e.y;
+            }
+            let theta = 0.5 * (2.0 * cxy).atan2(cxx - cyy);
+            let t = V2::new(theta.cos(), theta.sin());
+            let n0 = V2::new(-t.y, t.x);
+            // Weighted least squares y = a0 + a1 s + a2 s² (normal equations, 3x3), and the
+            // band thickness from a strip of half-length 2h along the tangent.
+            let mut m = [[0.0f64; 3]; 3];
+            let mut b = [0.0f64; 3];
+            let mut add = |s: f64, y: f64, w: f64| {
+                let p3 = [1.0, s, s * s];
+                for r in 0..3 {
+                    for q in 0..3 {
+                        m[r][q] += w * p3[r] * p3[q];
+                    }
+                    b[r] += w * p3[r] * y;
+                }
+            };
+            add(0.0, 0.0, 1.0);
+            let big_l = 2.0 * hi;
+            let wl = |s: f64| {
+                let q = s / big_l;
+                if q.abs() >= 1.0 {
+                    0.0
+                } else {
+                    (1.0 - q * q) * (1.0 - q * q)
+                }
+            };
+            let mut ell = mass[i] / rho[i] * wl(0.0);
+            for (j, d) in &pts {
+                let (s, y) = (d.dot(&t), d.dot(&n0));
+                add(s, y, bump(d.norm(), hw));
+                if y.abs() < big_l {
+                    ell += mass[*j] / rho[*j] * wl(s);
+                }
+            }
+            let ell = ell / (16.0 * big_l / 15.0);
+            let Some(a) = solve3(m, b, hi) else {
+                *kappa = f64::NAN;
+                return;
+            };
+            let (a1, a2) = (a[1], a[2]);
+            let g = (1.0 + a1 * a1).sqrt();
+            let k = 2.0 * a2.abs() / (g * g * g);
+            let nl = (-a1 * t + n0) / g; // unit normal on the +y side
+            let mut nn = if a2 >= 0.0 { nl } else { -nl };
+            if prm.normal_sign == NormalSign::DensityGradient && lighter[i].dot(&nn) < 0.0 {
+                nn = -nn;
+            }
+            let sides = if fl == Interface::Interface { 2.0 } else { 1.0 };
+            *kappa = k;
+            *normal = nn;
+            *band = ell;
+            *accel = sigma * k * nn / (sides * ell * rho[i]);
+        });
+    for (f, k) in state.flag.iter_mut().zip(&state.kappa) {
+        if k.is_nan() {
+            *f = Interface::NoFit;
+        }
+    }
+    for k in state.kappa.iter_mut() {
+        if k.is_nan() {
+            *k = 0.0;
+        }
+    }
+    if prm.spreading == Spreading::Kernel {
+        spread(fluid, nb, state, scratch);
+    }
+}
+
+/// Conservative spreading of F_j = m_j a_j: F̃_i = Σ_{j ∈ N(i) ∪ {i}} F_j V_i w_ij / S_j,
+/// S_j = Σ_{k ∈ N(j) ∪ {j}} V_k w_jk.
+fn spread(fluid: &Fluid, nb: &ChunkedLists, state: &mut SurfaceState, scratch: &mut Scratch) {
+    let n = fluid.len();
+    let Fluid {
+        pos, rho, mass, h, ..
+    } = fluid;
+    scratch.spread_norm.clear();
+    scratch.spread_norm.resize(n, 0.0);
+    scratch.force.clear();
+    scratch
+        .force
+        .extend(state.accel.iter().zip(mass).map(|(a, m)| *a * *m));
+    scratch
+        .spread_norm
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(j, s)| {
+            let mut acc = mass[j] / rho[j];
+            for &k in nb.get(j) {
+                let k = k as usize;
+                acc += mass[k] / rho[k] * bump((pos[j] - pos[k]).norm(), 0.5 * (h[j] + h[k]));
+            }
+            *s = acc;
+        });
+    let (norm, force) = (&scratch.spread_norm, &scratch.force);
+    state
+        .accel
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(i, a)| {
+            let vi = mass[i] / rho[i];
+            let mut f = force[i] * vi / norm[i];
+            for &j in nb.get(i) {
+                let j = j as usize;
+                if force[j] != V2::zeros() {
+                    f += force[j] * vi * bump((pos[i] - pos[j]).norm(), 0.5 * (h[i] + h[j]))
+                        / norm[j];
+                }
+            }
+            *a = f / mass[i];
+        });
+}
+
+/// Solves the 3x3 system by Cramer's rule; None when it is singular relative to its scale
+/// (lengths scaled by h).
+fn solve3(m: [[f64; 3]; 3], b: [f64; 3], h: f64) -> Option<[f64; 3]> {
+    // Scale s by h so the matrix entries are O(1): columns/rows 1 and 2 carry h and h².
+    let sc = [1.0, h, h * h];
+    let mut a = [[0.0; 3]; 3];
+    let mut bb = [0.0; 3];
+    for r in 0..3 {
+        for q in 0..3 {
+            a[r][q] = m[r][q] / (sc[r] * sc[q]);
+        }
+        bb[r] = b[r] / sc[r];
+    }
+    let det = |a: &[[f64; 3]; 3]| {
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+    };
+    let d = det(&a);
+    let scale = a[0][0] * a[1][1] * a[2][2];
+    if !(d.abs() > 1e-8 * scale.abs()) || scale == 0.0 {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for k in 0..3 {
+        let mut ak = a;
+        for r in 0..3 {
+            ak[r][k] = bb[r];
+        }
+        x[k] = det(&ak) / d / sc[k];
+    }
+    Some(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solve3_recovers_a_parabola() {
+        let (a0, a1, a2) = (0.01, -0.3, 2.5);
+        let mut m = [[0.0; 3]; 3];
+        let mut b = [0.0; 3];
+        for k in -3..=3 {
+            let s = k as f64 * 0.01;
+            let y = a0 + a1 * s + a2 * s * s;
+            let p = [1.0, s, s * s];
+            for r in 0..3 {
+                for q in 0..3 {
+                    m[r][q] += p[r] * p[q];
+                }
+                b[r] += p[r] * y;
+            }
+        }
+        let x = solve3(m, b, 0.013).unwrap();
+        assert!((x[0] - a0).abs() < 1e-12 && (x[1] - a1).abs() < 1e-10 && (x[2] - a2).abs() < 1e-7);
+    }
+
+    #[test]
+    fn the_band_weight_integrates_as_stated() {
+        let l = 0.7;
+        let n = 100_000;
+        let ds = 2.0 * l / n as f64;
+        let s: f64 = (0..n)
+            .map(|k| {
+                let q = (-l + (k as f64 + 0.5) * ds) / l;
+                (1.0 - q * q).powi(2) * ds
+            })
+            .sum();
+        assert!((s - 16.0 * l / 15.0).abs() < 1e-9);
+    }
+}
