@@ -446,7 +446,7 @@ fn solve3(m: [[f64; 3]; 3], b: [f64; 3], h: f64) -> Option<[f64; 3]> {
     };
     let d = det(&a);
     let scale = a[0][0] * a[1][1] * a[2][2];
-    if !(d.abs() > 1e-8 * scale.abs()) || scale == 0.0 {
+    if d.is_nan() || d.abs() <= 1e-8 * scale.abs() || scale == 0.0 {
         return None;
     }
     let mut x = [0.0; 3];
