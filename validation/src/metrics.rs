@@ -80,8 +80,114 @@ pub fn surge_front(xs: &[f64], ys: &[f64], y_max: f64, dx: f64) -> f64 {
         + 0.5 * dx
 }
 
+/// Shape of a closed boundary given by unordered points around a centre.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Roundness {
+    /// Perimeter of the area-equivalent circle over the perimeter of the boundary polygon
+    /// (1 for a circle, 2√π/4 = 0.886 for a square). Dimensionless.
+    pub circularity: f64,
+    /// Standard deviation of the boundary points' distance to the centre over its mean.
+    pub radial_deviation: f64,
+    /// Mean distance of the boundary points to the centre, m.
+    pub mean_radius: f64,
+}
+
+/// Roundness of a body of area `area` whose boundary points are `pts`, ordered by angle
+/// around `centre` to form the polygon.
+pub fn roundness(pts: &[[f64; 2]], centre: [f64; 2], area: f64) -> Roundness {
+    let mut polar: Vec<(f64, f64, [f64; 2])> = pts
+        .iter()
+        .map(|p| {
+            let (dx, dy) = (p[0] - centre[0], p[1] - centre[1]);
+            (dy.atan2(dx), (dx * dx + dy * dy).sqrt(), *p)
+        })
+        .collect();
+    if polar.len() < 3 {
+        return Roundness {
+            circularity: f64::NAN,
+            radial_deviation: f64::NAN,
+            mean_radius: f64::NAN,
+        };
+    }
+    polar.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut perimeter = 0.0;
+    for k in 0..polar.len() {
+        let (a, b) = (polar[k].2, polar[(k + 1) % polar.len()].2);
+        perimeter += ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+    }
+    let n = polar.len() as f64;
+    let mean = polar.iter().map(|p| p.1).sum::<f64>() / n;
+    let var = polar.iter().map(|p| (p.1 - mean).powi(2)).sum::<f64>() / n;
+    Roundness {
+        circularity: 2.0 * (std::f64::consts::PI * area).sqrt() / perimeter,
+        radial_deviation: var.sqrt() / mean,
+        mean_radius: mean,
+    }
+}
+
+/// Observed order of convergence from errors at spacings h1 > h2 > h3 (or any two):
+/// p = ln(e_a/e_b)/ln(h_a/h_b) for the two finest, and Roache's grid convergence index of the
+/// finest, GCI = 1.25 |(f2 − f1)/f1| / (r^p − 1) with f the values (not errors).
+pub fn observed_order(h: &[f64], errors: &[f64]) -> f64 {
+    let n = h.len();
+    if n < 2 {
+        return f64::NAN;
+    }
+    (errors[n - 2] / errors[n - 1]).ln() / (h[n - 2] / h[n - 1]).ln()
+}
+
+/// Roache's GCI (safety factor 1.25) of the finest of values f at spacings h (coarse to fine),
+/// with order p.
+pub fn gci(h: &[f64], f: &[f64], p: f64) -> f64 {
+    let n = h.len();
+    if n < 2 {
+        return f64::NAN;
+    }
+    let r = h[n - 2] / h[n - 1];
+    1.25 * ((f[n - 2] - f[n - 1]) / f[n - 1]).abs() / (r.powf(p) - 1.0)
+}
+
 #[cfg(test)]
 mod tests {
+    use super::*;
+
+    #[test]
+    fn roundness_of_a_circle_and_a_square() {
+        let c = [0.5, 0.5];
+        let circle: Vec<[f64; 2]> = (0..400)
+            .map(|k| {
+                let t = k as f64 / 400.0 * std::f64::consts::TAU;
+                [0.5 + 0.3 * t.cos(), 0.5 + 0.3 * t.sin()]
+            })
+            .collect();
+        let r = roundness(&circle, c, std::f64::consts::PI * 0.09);
+        assert!((r.circularity - 1.0).abs() < 1e-3 && r.radial_deviation < 1e-12);
+        assert!((r.mean_radius - 0.3).abs() < 1e-12);
+        let mut square = vec![];
+        for k in 0..100 {
+            let s = k as f64 / 100.0;
+            square.extend([[s, 0.0], [1.0, s], [1.0 - s, 1.0], [0.0, 1.0 - s]]);
+        }
+        let r = roundness(&square, c, 1.0);
+        assert!(
+            (r.circularity - 2.0 * std::f64::consts::PI.sqrt() / 4.0).abs() < 1e-3,
+            "{}",
+            r.circularity
+        );
+        assert!(r.radial_deviation > 0.05);
+    }
+
+    #[test]
+    fn order_of_convergence_and_gci() {
+        // e = C h²: order 2.
+        let h = [0.04, 0.02, 0.01];
+        let e: Vec<f64> = h.iter().map(|x| 3.0 * x * x).collect();
+        assert!((observed_order(&h, &e) - 2.0).abs() < 1e-12);
+        let f: Vec<f64> = e.iter().map(|x| 1.0 + x).collect();
+        let g = gci(&h, &f, 2.0);
+        assert!((g - 1.25 * (3.0 * (4e-4 - 1e-4)) / (1.0 + 3e-4) / 3.0).abs() < 1e-12);
+    }
+
     use super::*;
 
     #[test]

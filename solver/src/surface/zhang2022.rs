@@ -47,14 +47,33 @@ pub enum NormalSign {
     DensityGradient,
 }
 
+/// How the magnitude of Eq. 7, f_S = 2 δ_S σ κ n, is read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Magnitude {
+    /// Normalised so that the force across the interface per unit length is σκ (each side's
+    /// band carries half on a two-phase interface): f_S/ρ = σκn/(n_sides ℓ ρ). The Laplace
+    /// law holds (`laplace-drop-*`).
+    #[default]
+    Laplace,
+    /// Literal: δ_S is the 0/1 interface indicator of Eq. 11 and f_S = 2σκn is added to
+    /// dv/dt as it stands (the paper's Eq. 4). Dimensionally an acceleration only if σ is
+    /// read per unit mass and length; kept to test what the paper's text gives.
+    Literal,
+}
+
 /// How the force is distributed.
+///
+/// Decided by the static Laplace drop (R/Δx = 12.5, `laplace-drop-medium`): with `none` the
+/// curvature noise of single particles tore the interface apart (circularity 0.03 at
+/// t = 1.8 s, speeds of 2 m/s); with `kernel` the drop held with Δp within 1.5 % of σ/R.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Spreading {
     /// On the interface particles only.
-    #[default]
     None,
-    /// Conservatively over each interface particle's neighbours.
+    /// Conservatively over each interface particle's neighbours (paper Section 5).
+    #[default]
     Kernel,
 }
 
@@ -107,6 +126,9 @@ pub struct Params {
     /// Force distribution.
     #[serde(default)]
     pub spreading: Spreading,
+    /// Reading of Eq. 7's magnitude.
+    #[serde(default)]
+    pub magnitude: Magnitude,
 }
 
 #[inline(always)]
@@ -264,6 +286,7 @@ pub fn compute<K: Kernel>(
     let lighter = &scratch.lighter;
     let sigma = prm.sigma;
     let fit_r = prm.fit_radius;
+    let magnitude = prm.magnitude;
     state
         .kappa
         .par_iter_mut()
@@ -363,7 +386,10 @@ pub fn compute<K: Kernel>(
             *kappa = k;
             *normal = nn;
             *band = ell;
-            *accel = sigma * k * nn / (sides * ell * rho[i]);
+            *accel = match magnitude {
+                Magnitude::Laplace => sigma * k * nn / (sides * ell * rho[i]),
+                Magnitude::Literal => 2.0 * sigma * k * nn,
+            };
         });
     for (f, k) in state.flag.iter_mut().zip(&state.kappa) {
         if k.is_nan() {

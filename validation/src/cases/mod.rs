@@ -5,6 +5,7 @@
 //! records probes over time and turns them into checks.
 
 pub mod dam_break;
+pub mod surface;
 
 use crate::results::Check;
 use solver::case::Case;
@@ -111,6 +112,7 @@ pub fn set(k: &str, v: impl ToString) -> (String, String) {
 pub fn registry() -> Vec<Registered> {
     let mut r = Vec::new();
     r.extend(dam_break::register());
+    r.extend(surface::register());
     r
 }
 

@@ -1,0 +1,567 @@
+//! Surface-tension cases: static Laplace drops (two-phase and free surface, three
+//! resolutions), the paper's square drop (Table 1) and square bubble (Table 2).
+
+use super::{set, Observer, Profile, Registered, Series};
+use crate::metrics::roundness;
+use crate::results::{Check, ToleranceKind};
+use solver::case::Case;
+use solver::particles::V2;
+use solver::sim::Simulation;
+use solver::surface::Interface;
+
+fn leak(s: String) -> &'static str {
+    Box::leak(s.into_boxed_str())
+}
+
+const LAPLACE: &str = include_str!("../../cases/laplace-drop.toml");
+const LAPLACE_FREE: &str = include_str!("../../cases/laplace-drop-free.toml");
+const SQUARE_DROP: &str = include_str!("../../cases/square-drop.toml");
+const SQUARE_BUBBLE: &str = include_str!("../../cases/square-bubble.toml");
+
+/// Laplace-drop resolutions: (level name, quick Δx, standard Δx), m.
+pub const LAPLACE_LEVELS: [(&str, f64, f64); 3] = [
+    ("coarse", 0.05, 0.04),
+    ("medium", 0.04, 0.02),
+    ("fine", 0.03, 0.01),
+];
+
+fn laplace_end(p: Profile) -> (String, String) {
+    set("time.end", if p == Profile::Quick { 0.5 } else { 2.0 })
+}
+
+/// The surface-tension cases.
+pub fn register() -> Vec<Registered> {
+    let mut out = Vec::new();
+    for (k, (level, _, std_dx)) in LAPLACE_LEVELS.iter().enumerate() {
+        out.push(Registered {
+            name: leak(format!("laplace-drop-{level}")),
+            summary: leak(format!(
+                "static drop in a second fluid, Laplace law, {level} resolution (Δx = {std_dx} m standard)"
+            )),
+            file: "validation/cases/laplace-drop.toml",
+            toml: LAPLACE,
+            variant: vec![],
+            profile: [laplace_level::<0>, laplace_level::<1>, laplace_level::<2>][k],
+            observer: |c| Box::new(Laplace::new(c, 0)),
+        });
+    }
+    out.push(Registered {
+        name: "laplace-drop-zhang2022-kernel",
+        summary: "static two-phase drop with the paper's kernel (Eq. 9), medium resolution",
+        file: "validation/cases/laplace-drop.toml",
+        toml: LAPLACE,
+        variant: vec![set("numerics.kernel", "zhang2022")],
+        profile: laplace_level::<1>,
+        observer: |c| Box::new(Laplace::new(c, 0)),
+    });
+    out.push(Registered {
+        name: "laplace-drop-free",
+        summary: "static free-surface drop, Laplace law, medium resolution",
+        file: "validation/cases/laplace-drop-free.toml",
+        toml: LAPLACE_FREE,
+        variant: vec![],
+        profile: laplace_level::<1>,
+        observer: |c| Box::new(Laplace::new(c, 0)),
+    });
+    out.push(Registered {
+        name: "laplace-drop-free-density-gradient",
+        summary: "static free-surface drop with the density-gradient orientation rule (Eqs. 14-15)",
+        file: "validation/cases/laplace-drop-free.toml",
+        toml: LAPLACE_FREE,
+        variant: vec![set(
+            "physics.surface_tension.normal_sign",
+            "density_gradient",
+        )],
+        profile: laplace_level::<1>,
+        observer: |c| Box::new(Laplace::new(c, 0)),
+    });
+    for (suffix, extra, what) in [
+        ("", vec![], "paper kernel, geometric normals"),
+        (
+            "-wendland-c2",
+            vec![set("numerics.kernel", "wendland_c2")],
+            "Wendland C2 kernel",
+        ),
+        (
+            "-density-gradient",
+            vec![set(
+                "physics.surface_tension.normal_sign",
+                "density_gradient",
+            )],
+            "paper kernel, density-gradient normals (Eqs. 14-15)",
+        ),
+    ] {
+        out.push(Registered {
+            name: leak(format!("square-drop{suffix}")),
+            summary: leak(format!(
+                "paper Sec. 3.2 / Table 1: square free-surface drop relaxing to a disk ({what})"
+            )),
+            file: "validation/cases/square-drop.toml",
+            toml: SQUARE_DROP,
+            variant: extra.clone(),
+            profile: square_drop_profile,
+            observer: |c| Box::new(Relaxation::new(c, 0, false)),
+        });
+        out.push(Registered {
+            name: leak(format!("square-bubble{suffix}")),
+            summary: leak(format!(
+                "paper Sec. 3.3 / Table 2: square bubble in liquid relaxing to a circle ({what})"
+            )),
+            file: "validation/cases/square-bubble.toml",
+            toml: SQUARE_BUBBLE,
+            variant: extra,
+            profile: square_bubble_profile,
+            observer: |c| Box::new(Relaxation::new(c, 1, true)),
+        });
+    }
+    out
+}
+
+fn laplace_level<const K: usize>(p: Profile) -> Vec<(String, String)> {
+    let (_, quick, standard) = LAPLACE_LEVELS[K];
+    let dx = if p == Profile::Quick { quick } else { standard };
+    vec![set("numerics.dx", dx), laplace_end(p)]
+}
+
+/// quick: 400 particles to 2 s; standard: the paper's 1,600 particles, adaptive step, to 20 s;
+/// paper: Table 1 (Δt = 5e-5 s, 150 s).
+fn square_drop_profile(p: Profile) -> Vec<(String, String)> {
+    let adaptive = set("time.step", "{ mode = \"adaptive\", cfl = 0.25 }");
+    match p {
+        Profile::Quick => vec![
+            set("numerics.dx", 0.05),
+            set("time.end", 2.0),
+            set("time.output_interval", 0.1),
+            adaptive,
+        ],
+        Profile::Standard => vec![set("time.end", 20.0), adaptive],
+        Profile::Paper => vec![],
+    }
+}
+
+/// quick: Δx = 0.1 m to 0.5 s; standard: Δx = 0.05 m, adaptive, to 3 s; paper: Table 2.
+fn square_bubble_profile(p: Profile) -> Vec<(String, String)> {
+    let adaptive = set("time.step", "{ mode = \"adaptive\", cfl = 0.25 }");
+    match p {
+        Profile::Quick => vec![set("numerics.dx", 0.1), set("time.end", 0.5), adaptive],
+        Profile::Standard => vec![set("numerics.dx", 0.05), set("time.end", 3.0), adaptive],
+        Profile::Paper => vec![],
+    }
+}
+
+/// Geometry of one phase's body: centroid, area, boundary points.
+struct Body {
+    centre: V2,
+    area: f64,
+    boundary: Vec<[f64; 2]>,
+}
+
+fn body(sim: &Simulation, phase: u8) -> Body {
+    let f = &sim.fluid;
+    let (mut c, mut a) = (V2::zeros(), 0.0);
+    let mut boundary = Vec::new();
+    for i in 0..f.len() {
+        if f.phase[i] != phase {
+            continue;
+        }
+        let v = f.mass[i] / f.rho[i];
+        c += v * f.pos[i];
+        a += v;
+        if matches!(
+            sim.surface.flag.get(i),
+            Some(Interface::Interface | Interface::FreeSurface | Interface::NoFit)
+        ) {
+            boundary.push([f.pos[i].x, f.pos[i].y]);
+        }
+    }
+    Body {
+        centre: c / a,
+        area: a,
+        boundary,
+    }
+}
+
+/// Mean pressure of `phase` particles with distance to `c` in [r0, r1), at least `wall_gap`
+/// from the domain box.
+fn mean_pressure(sim: &Simulation, phase: u8, c: V2, r0: f64, r1: f64, wall_gap: f64) -> f64 {
+    let f = &sim.fluid;
+    let (lo, hi) = (sim.case.domain.min, sim.case.domain.max);
+    let (mut s, mut n) = (0.0, 0usize);
+    for i in 0..f.len() {
+        let p = f.pos[i];
+        let r = (p - c).norm();
+        let inside_box = p.x > lo[0] + wall_gap
+            && p.x < hi[0] - wall_gap
+            && p.y > lo[1] + wall_gap
+            && p.y < hi[1] - wall_gap;
+        if f.phase[i] == phase && r >= r0 && r < r1 && inside_box {
+            s += f.p[i];
+            n += 1;
+        }
+    }
+    if n == 0 {
+        f64::NAN
+    } else {
+        s / n as f64
+    }
+}
+
+fn sigma(case: &Case) -> f64 {
+    case.physics
+        .surface_tension
+        .as_ref()
+        .map_or(0.0, |s| s.sigma())
+}
+
+const ASSUMED: &str = "assumed, not from data: fixed before the first run and never changed after";
+
+/// Static drop: curvature, pressure jump and spurious velocities, averaged over the last
+/// 20 % of the run (the drop's capillary oscillation has decayed by then; the average
+/// removes what is left).
+pub struct Laplace {
+    phase: u8,
+    sigma: f64,
+    h: f64,
+    two_phase: bool,
+    rho0: f64,
+}
+
+impl Laplace {
+    fn new(case: &Case, phase: u8) -> Self {
+        Laplace {
+            phase,
+            sigma: sigma(case),
+            h: case.numerics.eta * case.numerics.dx,
+            two_phase: case.phases.len() > 1,
+            rho0: case.phases[phase as usize].rho0,
+        }
+    }
+}
+
+impl Observer for Laplace {
+    fn columns(&self) -> Vec<String> {
+        [
+            "radius",
+            "mean_kappa",
+            "kappa_spread",
+            "pressure_jump",
+            "laplace_jump",
+            "max_speed",
+            "circularity",
+            "no_fit",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    }
+
+    fn sample(&mut self, sim: &Simulation) -> Vec<f64> {
+        let f = &sim.fluid;
+        let b = body(sim, self.phase);
+        let r = (b.area / std::f64::consts::PI).sqrt();
+        let (mut k, mut k2, mut n, mut nofit) = (0.0, 0.0, 0usize, 0usize);
+        for i in 0..f.len() {
+            if f.phase[i] != self.phase {
+                continue;
+            }
+            match sim.surface.flag[i] {
+                Interface::Interface | Interface::FreeSurface => {
+                    k += sim.surface.kappa[i];
+                    k2 += sim.surface.kappa[i].powi(2);
+                    n += 1;
+                }
+                Interface::NoFit => nofit += 1,
+                Interface::Bulk => {}
+            }
+        }
+        let mean = k / n.max(1) as f64;
+        let spread = ((k2 / n.max(1) as f64 - mean * mean).max(0.0)).sqrt() / mean;
+        let p_in = mean_pressure(sim, self.phase, b.centre, 0.0, r - 3.0 * self.h, 0.0);
+        let p_out = if self.two_phase {
+            mean_pressure(
+                sim,
+                1 - self.phase,
+                b.centre,
+                r + 3.0 * self.h,
+                f64::INFINITY,
+                3.0 * self.h,
+            )
+        } else {
+            0.0
+        };
+        let vmax = f.vel.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        let round = roundness(&b.boundary, [b.centre.x, b.centre.y], b.area);
+        vec![
+            r,
+            mean,
+            spread,
+            p_in - p_out,
+            self.sigma / r,
+            vmax,
+            round.circularity,
+            nofit as f64,
+        ]
+    }
+
+    fn checks(&self, s: &Series) -> Vec<Check> {
+        let col = |n: &str| s.column(n).unwrap_or_default();
+        let (t, r, k, dp, vmax) = (
+            col("t"),
+            col("radius"),
+            col("mean_kappa"),
+            col("pressure_jump"),
+            col("max_speed"),
+        );
+        let t_end = t.last().copied().unwrap_or(0.0);
+        let tail: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= 0.8 * t_end).collect();
+        let mean = |v: &[f64]| tail.iter().map(|&i| v[i]).sum::<f64>() / tail.len().max(1) as f64;
+        let max = |v: &[f64]| tail.iter().map(|&i| v[i]).fold(0.0, f64::max);
+        let r_end = mean(&r);
+        let u_cap = (self.sigma / (self.rho0 * r_end)).sqrt();
+        let at = Some(t_end);
+        vec![
+            Check::new(
+                "mean_curvature",
+                "mean κ of the drop's interface particles over the last 20 % of the run",
+                at,
+                mean(&k),
+                1.0 / r_end,
+                0.10,
+                ToleranceKind::Rel,
+                "1/m",
+                "geometry: κ = 1/R of a circle of the drop's area",
+                "discretisation error measured: lattice drops at R/Δx = 12.5 recover κ within 7.8 % (solver/tests/surface_tension.rs)",
+            ),
+            Check::new(
+                "pressure_jump",
+                "mean p inside (r < R − 3h) minus mean p outside (r > R + 3h), last 20 %",
+                at,
+                mean(&dp),
+                self.sigma / r_end,
+                0.10,
+                ToleranceKind::Rel,
+                "Pa",
+                "Laplace law in 2D: Δp = σ/R",
+                ASSUMED,
+            ),
+            Check::new(
+                "spurious_velocity",
+                "largest particle speed over the last 20 % of the run",
+                at,
+                max(&vmax),
+                0.0,
+                0.01 * u_cap,
+                ToleranceKind::Abs,
+                "m/s",
+                "a static drop has no flow; tolerance 1 % of the capillary velocity (σ/(ρR))^(1/2)",
+                ASSUMED,
+            ),
+        ]
+    }
+}
+
+/// Relaxation of a square (drop or bubble) to a circle: roundness over time, force at the
+/// corners at t = 0, final radius and pressure jump.
+pub struct Relaxation {
+    phase: u8,
+    sigma: f64,
+    h: f64,
+    dx: f64,
+    bubble: bool,
+    side: f64,
+    corners: Vec<V2>,
+    corner_share: Option<f64>,
+}
+
+impl Relaxation {
+    fn new(case: &Case, phase: u8, bubble: bool) -> Self {
+        let b = case
+            .blocks
+            .iter()
+            .find(|b| case.phase_index(&b.phase) == Some(phase as usize))
+            .expect("block of the phase");
+        let (lo, hi) = b.shape.bounds();
+        Relaxation {
+            phase,
+            sigma: sigma(case),
+            h: case.numerics.eta * case.numerics.dx,
+            dx: case.numerics.dx,
+            bubble,
+            side: hi[0] - lo[0],
+            corners: vec![
+                V2::new(lo[0], lo[1]),
+                V2::new(hi[0], lo[1]),
+                V2::new(lo[0], hi[1]),
+                V2::new(hi[0], hi[1]),
+            ],
+            corner_share: None,
+        }
+    }
+}
+
+impl Observer for Relaxation {
+    fn columns(&self) -> Vec<String> {
+        [
+            "circularity",
+            "radial_deviation",
+            "radius",
+            "area_radius",
+            "pressure_jump",
+            "laplace_jump",
+            "max_speed",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    }
+
+    fn sample(&mut self, sim: &Simulation) -> Vec<f64> {
+        let f = &sim.fluid;
+        if self.corner_share.is_none() {
+            // Share of Σ|f_S| carried by particles within 0.2 L of a corner, at t = 0.
+            let (mut near, mut all) = (0.0, 0.0);
+            for i in 0..f.len() {
+                if f.phase[i] != self.phase {
+                    continue;
+                }
+                let fs = f.mass[i] * sim.surface.accel[i].norm();
+                all += fs;
+                if self
+                    .corners
+                    .iter()
+                    .any(|c| (f.pos[i] - c).norm() < 0.2 * self.side)
+                {
+                    near += fs;
+                }
+            }
+            self.corner_share = Some(if all > 0.0 { near / all } else { f64::NAN });
+        }
+        let b = body(sim, self.phase);
+        let round = roundness(&b.boundary, [b.centre.x, b.centre.y], b.area);
+        let r = round.mean_radius + 0.5 * self.dx;
+        let r_area = (b.area / std::f64::consts::PI).sqrt();
+        let p_in = mean_pressure(sim, self.phase, b.centre, 0.0, 0.5 * r, 0.0);
+        let p_out = if self.bubble {
+            mean_pressure(
+                sim,
+                1 - self.phase,
+                b.centre,
+                r + 3.0 * self.h,
+                f64::INFINITY,
+                3.0 * self.h,
+            )
+        } else {
+            0.0
+        };
+        let vmax = f.vel.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        vec![
+            round.circularity,
+            round.radial_deviation,
+            r,
+            r_area,
+            p_in - p_out,
+            self.sigma / r,
+            vmax,
+        ]
+    }
+
+    fn snapshot_times(&self) -> Vec<f64> {
+        if self.bubble {
+            vec![0.05, 0.5, 1.0, 2.0]
+        } else {
+            vec![1.0, 5.0, 20.0, 150.0]
+        }
+    }
+
+    fn checks(&self, s: &Series) -> Vec<Check> {
+        let col = |n: &str| s.column(n).unwrap_or_default();
+        let t = col("t");
+        let t_end = t.last().copied().unwrap_or(0.0);
+        let last = |n: &str| col(n).last().copied().unwrap_or(f64::NAN);
+        let what = if self.bubble { "bubble" } else { "drop" };
+        let paper = "Zhang et al. 2022";
+        let mut out = Vec::new();
+        if !self.bubble {
+            out.push(Check::new(
+                "corner_force_share@t=0",
+                "share of Σ|f_S| on particles within 0.2 L of a corner at t = 0",
+                Some(0.0),
+                self.corner_share.unwrap_or(f64::NAN),
+                1.0,
+                0.10,
+                ToleranceKind::Abs,
+                "-",
+                format!(
+                    "{paper} Sec. 3.2 (Fig. 3a): the force is generated only at the four corners"
+                ),
+                ASSUMED,
+            ));
+        }
+        if self.bubble {
+            // The paper: nearly circular by t ≈ 2 s (Fig. 4h).
+            if let Some(k) = t.iter().position(|&x| x >= 2.0 - 1e-9) {
+                out.push(Check::new(
+                    "circularity@t=2",
+                    "circularity of the bubble boundary at t = 2 s",
+                    Some(t[k]),
+                    col("circularity")[k],
+                    1.0,
+                    0.05,
+                    ToleranceKind::Abs,
+                    "-",
+                    format!("{paper} Sec. 3.3 (Fig. 4h): nearly circular by t ≈ 2 s"),
+                    ASSUMED,
+                ));
+            }
+        }
+        out.push(Check::new(
+            "circularity@end",
+            format!("circularity of the {what} boundary at the end"),
+            Some(t_end),
+            last("circularity"),
+            1.0,
+            0.05,
+            ToleranceKind::Abs,
+            "-",
+            format!("{paper}: the {what} becomes a nearly perfect disk"),
+            ASSUMED,
+        ));
+        out.push(Check::new(
+            "radial_deviation@end",
+            "std of the boundary particles' radius over its mean, at the end",
+            Some(t_end),
+            last("radial_deviation"),
+            0.0,
+            0.05,
+            ToleranceKind::Abs,
+            "-",
+            format!("{paper}: nearly perfect disk"),
+            ASSUMED,
+        ));
+        out.push(Check::new(
+            "radius@end",
+            "mean boundary radius + Δx/2 at the end",
+            Some(t_end),
+            last("radius"),
+            self.side / std::f64::consts::PI.sqrt(),
+            0.05,
+            ToleranceKind::Rel,
+            "m",
+            "area conservation: a square of side L becomes a disk of radius L/√π",
+            "assumed: weakly compressible SPH conserves area within a few per cent when the density varies by a few per cent",
+        ));
+        out.push(Check::new(
+            "pressure_jump@end",
+            "mean p inside (r < R/2) minus outside (void: 0; liquid: r > R + 3h), at the end",
+            Some(t_end),
+            last("pressure_jump"),
+            last("laplace_jump"),
+            0.2,
+            ToleranceKind::Rel,
+            "Pa",
+            "Laplace law in 2D: Δp = σ/R at the measured radius",
+            ASSUMED,
+        ));
+        out
+    }
+}
