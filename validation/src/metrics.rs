@@ -188,8 +188,6 @@ mod tests {
         assert!((g - 1.25 * (3.0 * (4e-4 - 1e-4)) / (1.0 + 3e-4) / 3.0).abs() < 1e-12);
     }
 
-    use super::*;
-
     #[test]
     fn interp_and_rms() {
         let xs = [0.0, 1.0, 2.0];
