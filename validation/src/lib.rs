@@ -4,7 +4,11 @@
 #![deny(missing_docs)]
 
 pub mod cases;
+pub mod compare;
+pub mod convergence;
 pub mod metrics;
+pub mod pages;
+pub mod plots;
 pub mod report;
 pub mod results;
 pub mod runner;

@@ -31,6 +31,19 @@ enum Command {
     All(AllArgs),
     /// Rebuild the report from the results already in the output folder (merges shards).
     Report(ReportArgs),
+    /// Compare two result folders: every check's change, flipped checks, throughput ratio.
+    Compare(CompareArgs),
+}
+
+#[derive(Args)]
+struct CompareArgs {
+    /// The reference result folder.
+    base: PathBuf,
+    /// The result folder to judge.
+    new: PathBuf,
+    /// Where to write the HTML page (default NEW/compare.html).
+    #[arg(long)]
+    html: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -195,6 +208,32 @@ fn exit_for(results: &[CaseResult]) -> ExitCode {
     }
 }
 
+/// Computes every derived result whose inputs are all in `out`, writes it, prints it.
+fn derive_all(out: &Path) -> Vec<CaseResult> {
+    let have = read_results(out).unwrap_or_default();
+    let mut made = Vec::new();
+    for d in cases::derived() {
+        let inputs: Vec<CaseResult> = d
+            .inputs
+            .iter()
+            .filter_map(|n| have.iter().find(|r| r.case == *n).cloned())
+            .collect();
+        if inputs.len() != d.inputs.len() {
+            continue;
+        }
+        let r = (d.derive)(d.name, &inputs);
+        if let Ok(text) = serde_json::to_string_pretty(&r) {
+            let _ = validation::results::write_atomic(
+                &out.join(d.name).join("result.json"),
+                text.as_bytes(),
+            );
+        }
+        print_result(&r);
+        made.push(r);
+    }
+    made
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     if let Some(n) = cli.threads {
@@ -211,7 +250,15 @@ fn main() -> ExitCode {
         Command::List => {
             println!("profiles: quick (tests), standard (default), paper (the paper's resolution)");
             for r in cases::registry() {
-                println!("{:<28} {}", r.name, r.summary);
+                println!("{:<36} {}", r.name, r.summary);
+            }
+            for d in cases::derived() {
+                println!(
+                    "{:<36} {} (derived from {})",
+                    d.name,
+                    d.summary,
+                    d.inputs.join(", ")
+                );
             }
             ExitCode::SUCCESS
         }
@@ -240,6 +287,7 @@ fn main() -> ExitCode {
                 print_result(&r);
                 results.push(r);
             }
+            results.extend(derive_all(&a.common.out));
             match read_results(&a.common.out)
                 .and_then(|all| validation::report::write(&a.common.out, &all))
             {
@@ -251,29 +299,50 @@ fn main() -> ExitCode {
             }
             exit_for(&results)
         }
-        Command::Report(a) => match read_results(&a.out) {
-            Ok(all) if all.is_empty() => {
-                eprintln!("error: no */result.json in {}", a.out.display());
-                ExitCode::from(2)
-            }
-            Ok(all) => match validation::report::write(&a.out, &all) {
-                Ok(()) => {
-                    eprintln!(
-                        "report of {} cases: {}",
-                        all.len(),
-                        a.out.join("index.html").display()
-                    );
+        Command::Compare(a) => {
+            let html = a.html.unwrap_or_else(|| a.new.join("compare.html"));
+            match validation::compare::compare(&a.base, &a.new, &html) {
+                Ok((text, _)) => {
+                    print!("{text}");
+                    eprintln!("comparison page: {}", html.display());
                     ExitCode::SUCCESS
                 }
                 Err(e) => {
-                    eprintln!("error: cannot write the report in {}: {e}", a.out.display());
+                    eprintln!(
+                        "error: cannot compare {} with {}: {e}",
+                        a.base.display(),
+                        a.new.display()
+                    );
                     ExitCode::from(2)
                 }
-            },
-            Err(e) => {
-                eprintln!("error: cannot read results in {}: {e}", a.out.display());
-                ExitCode::from(2)
             }
-        },
+        }
+        Command::Report(a) => {
+            derive_all(&a.out);
+            match read_results(&a.out) {
+                Ok(all) if all.is_empty() => {
+                    eprintln!("error: no */result.json in {}", a.out.display());
+                    ExitCode::from(2)
+                }
+                Ok(all) => match validation::report::write(&a.out, &all) {
+                    Ok(()) => {
+                        eprintln!(
+                            "report of {} cases: {}",
+                            all.len(),
+                            a.out.join("index.html").display()
+                        );
+                        ExitCode::SUCCESS
+                    }
+                    Err(e) => {
+                        eprintln!("error: cannot write the report in {}: {e}", a.out.display());
+                        ExitCode::from(2)
+                    }
+                },
+                Err(e) => {
+                    eprintln!("error: cannot read results in {}: {e}", a.out.display());
+                    ExitCode::from(2)
+                }
+            }
+        }
     }
 }

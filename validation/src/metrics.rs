@@ -92,32 +92,50 @@ pub struct Roundness {
     pub mean_radius: f64,
 }
 
-/// Roundness of a body of area `area` whose boundary points are `pts`, ordered by angle
-/// around `centre` to form the polygon.
-pub fn roundness(pts: &[[f64; 2]], centre: [f64; 2], area: f64) -> Roundness {
-    let mut polar: Vec<(f64, f64, [f64; 2])> = pts
+/// Roundness of a body of area `area` whose boundary particles are `pts` (spacing `dx`).
+///
+/// The boundary is the outermost point in each angular bin around `centre` (bins about one
+/// spacing of arc wide), so a band of interface particles two or three layers thick counts
+/// as one boundary, not as a zig-zag; the polygon through those points, ordered by angle,
+/// gives the perimeter.
+pub fn roundness(pts: &[[f64; 2]], centre: [f64; 2], area: f64, dx: f64) -> Roundness {
+    let polar: Vec<(f64, f64, [f64; 2])> = pts
         .iter()
         .map(|p| {
-            let (dx, dy) = (p[0] - centre[0], p[1] - centre[1]);
-            (dy.atan2(dx), (dx * dx + dy * dy).sqrt(), *p)
+            let (x, y) = (p[0] - centre[0], p[1] - centre[1]);
+            (y.atan2(x), (x * x + y * y).sqrt(), *p)
         })
         .collect();
+    let nan = Roundness {
+        circularity: f64::NAN,
+        radial_deviation: f64::NAN,
+        mean_radius: f64::NAN,
+    };
     if polar.len() < 3 {
-        return Roundness {
-            circularity: f64::NAN,
-            radial_deviation: f64::NAN,
-            mean_radius: f64::NAN,
-        };
+        return nan;
     }
-    polar.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mean_all = polar.iter().map(|p| p.1).sum::<f64>() / polar.len() as f64;
+    let nbins = ((std::f64::consts::TAU * mean_all / dx).round() as usize).clamp(3, polar.len());
+    let mut best: Vec<Option<(f64, f64, [f64; 2])>> = vec![None; nbins];
+    for p in &polar {
+        let k = (((p.0 + std::f64::consts::PI) / std::f64::consts::TAU * nbins as f64) as usize)
+            .min(nbins - 1);
+        if best[k].is_none_or(|b| p.1 > b.1) {
+            best[k] = Some(*p);
+        }
+    }
+    let outer: Vec<(f64, f64, [f64; 2])> = best.into_iter().flatten().collect();
+    if outer.len() < 3 {
+        return nan;
+    }
     let mut perimeter = 0.0;
-    for k in 0..polar.len() {
-        let (a, b) = (polar[k].2, polar[(k + 1) % polar.len()].2);
+    for k in 0..outer.len() {
+        let (a, b) = (outer[k].2, outer[(k + 1) % outer.len()].2);
         perimeter += ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
     }
-    let n = polar.len() as f64;
-    let mean = polar.iter().map(|p| p.1).sum::<f64>() / n;
-    let var = polar.iter().map(|p| (p.1 - mean).powi(2)).sum::<f64>() / n;
+    let n = outer.len() as f64;
+    let mean = outer.iter().map(|p| p.1).sum::<f64>() / n;
+    let var = outer.iter().map(|p| (p.1 - mean).powi(2)).sum::<f64>() / n;
     Roundness {
         circularity: 2.0 * (std::f64::consts::PI * area).sqrt() / perimeter,
         radial_deviation: var.sqrt() / mean,
@@ -160,7 +178,7 @@ mod tests {
                 [0.5 + 0.3 * t.cos(), 0.5 + 0.3 * t.sin()]
             })
             .collect();
-        let r = roundness(&circle, c, std::f64::consts::PI * 0.09);
+        let r = roundness(&circle, c, std::f64::consts::PI * 0.09, 0.005);
         assert!((r.circularity - 1.0).abs() < 1e-3 && r.radial_deviation < 1e-12);
         assert!((r.mean_radius - 0.3).abs() < 1e-12);
         let mut square = vec![];
@@ -168,13 +186,25 @@ mod tests {
             let s = k as f64 / 100.0;
             square.extend([[s, 0.0], [1.0, s], [1.0 - s, 1.0], [0.0, 1.0 - s]]);
         }
-        let r = roundness(&square, c, 1.0);
+        let r = roundness(&square, c, 1.0, 0.01);
         assert!(
             (r.circularity - 2.0 * std::f64::consts::PI.sqrt() / 4.0).abs() < 1e-3,
             "{}",
             r.circularity
         );
         assert!(r.radial_deviation > 0.05);
+        // A band two layers thick around the circle still reads as a circle.
+        let mut band = circle.clone();
+        band.extend((0..400).map(|k| {
+            let t = (k as f64 + 0.5) / 400.0 * std::f64::consts::TAU;
+            [0.5 + 0.295 * t.cos(), 0.5 + 0.295 * t.sin()]
+        }));
+        let r = roundness(&band, c, std::f64::consts::PI * 0.09, 0.005);
+        assert!(
+            (r.circularity - 1.0).abs() < 2e-3,
+            "band circularity {}",
+            r.circularity
+        );
     }
 
     #[test]

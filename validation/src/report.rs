@@ -4,14 +4,16 @@ use crate::results::{write_atomic, CaseResult, Status, Summary, ToleranceKind};
 use std::fmt::Write;
 use std::path::Path;
 
-fn esc(s: &str) -> String {
+/// HTML-escapes text.
+pub fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
 }
 
-fn status_name(s: Status) -> &'static str {
+/// Name of a status.
+pub fn status_name(s: Status) -> &'static str {
     match s {
         Status::Pass => "pass",
         Status::Fail => "fail",
@@ -19,6 +21,14 @@ fn status_name(s: Status) -> &'static str {
         Status::Error => "error",
     }
 }
+
+/// Style sheet shared by every page: readable on a narrow screen, no network.
+pub const CSS: &str = "body { font-family: sans-serif; margin: 1em; max-width: 70em; } \
+table { border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; } \
+td, th { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: left; vertical-align: top; } \
+.pass { color: #066; font-weight: bold; } .fail, .diverged, .error { color: #b00; font-weight: bold; } \
+.scroll { overflow-x: auto; } small { color: #555; } img { max-width: 100%; height: auto; } \
+pre { overflow-x: auto; background: #f6f6f6; padding: 0.5em; font-size: 0.8em; }";
 
 /// Number formatting for tables: 4 significant digits.
 pub fn num(v: f64) -> String {
@@ -41,7 +51,8 @@ pub fn num(v: f64) -> String {
 ///
 /// Cases appear in registry order, then any others (custom case files) by name.
 pub fn write(dir: &Path, results: &[CaseResult]) -> std::io::Result<()> {
-    let order: Vec<&str> = crate::cases::registry().iter().map(|r| r.name).collect();
+    let mut order: Vec<&str> = crate::cases::registry().iter().map(|r| r.name).collect();
+    order.extend(crate::cases::derived().iter().map(|d| d.name));
     let mut results = results.to_vec();
     results.sort_by_key(|r| {
         (
@@ -67,7 +78,42 @@ pub fn write(dir: &Path, results: &[CaseResult]) -> std::io::Result<()> {
     };
     let json = serde_json::to_string_pretty(&summary).map_err(std::io::Error::other)?;
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
+    for c in results {
+        let case_dir = dir.join(&c.case);
+        if case_dir.is_dir() {
+            crate::pages::write_case_page(&case_dir, c)?;
+        }
+    }
     write_atomic(&dir.join("index.html"), html(&summary).as_bytes())
+}
+
+/// The checks of a case as an HTML table.
+pub fn checks_table(c: &CaseResult) -> String {
+    let mut h = String::new();
+    h.push_str("<div class=\"scroll\"><table><tr><th>check</th><th>at (s)</th><th>value</th><th>reference</th><th>tolerance</th><th>unit</th><th>result</th><th>source and basis</th></tr>\n");
+    for k in &c.checks {
+        let tol = match k.tolerance_kind {
+            ToleranceKind::Abs => format!("± {}", num(k.tolerance)),
+            ToleranceKind::Rel => format!("± {} %", num(100.0 * k.tolerance)),
+        };
+        let _ = writeln!(
+                h,
+                "<tr><td>{}<br><small>{}</small></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\">{}</td><td><small>{}<br><i>{}</i></small></td></tr>",
+                esc(&k.id),
+                esc(&k.metric),
+                k.at.map_or("–".into(), num),
+                num(k.value),
+                num(k.reference),
+                tol,
+                esc(&k.unit),
+                if k.pass { "pass" } else { "fail" },
+                if k.pass { "pass" } else { "fail" },
+                esc(&k.source),
+                esc(&k.basis)
+            );
+    }
+    h.push_str("</table></div>\n");
+    h
 }
 
 fn html(s: &Summary) -> String {
@@ -83,18 +129,12 @@ fn html(s: &Summary) -> String {
         r#"<!doctype html><html lang="en"><head><meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>Validation report</title>
-<style>
-body {{ font-family: sans-serif; margin: 1em; max-width: 70em; }}
-table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; }}
-td, th {{ border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: left; vertical-align: top; }}
-.pass {{ color: #066; font-weight: bold; }} .fail, .diverged, .error {{ color: #b00; font-weight: bold; }}
-.scroll {{ overflow-x: auto; }}
-small {{ color: #555; }}
-</style></head><body>
+<style>{}</style></head><body>
 <h1>Validation report</h1>
-<p>Profile <b>{}</b>, commit <code>{}</code>, machine: {}.</p>
+<p>Profile <b>{}</b>, commit <code>{}</code>, machine: {}. Each case links to its page with plots.</p>
 <div class="scroll"><table><tr><th>case</th><th>status</th><th>checks passed</th><th>particles</th><th>steps</th><th>particle-steps/s</th><th>wall s</th><th>kernel</th><th>Δt governed by</th></tr>
 "#,
+        CSS,
         esc(&s.profile),
         esc(&s.git_commit),
         esc(&machine)
@@ -108,7 +148,7 @@ small {{ color: #555; }}
             .collect();
         let _ = writeln!(
             h,
-            "<tr><td><a href=\"#{0}\">{0}</a></td><td class=\"{1}\">{1}</td><td>{2} / {3}</td><td>{4}</td><td>{5}</td><td>{6:.3e}</td><td>{7:.1}</td><td>{8}</td><td>{9}</td></tr>",
+            "<tr><td><a href=\"{0}/index.html\">{0}</a></td><td class=\"{1}\">{1}</td><td>{2} / {3}</td><td>{4}</td><td>{5}</td><td>{6:.3e}</td><td>{7:.1}</td><td>{8}</td><td>{9}</td></tr>",
             esc(&c.case),
             status_name(c.status),
             passed,
@@ -146,29 +186,7 @@ small {{ color: #555; }}
         if c.checks.is_empty() {
             continue;
         }
-        h.push_str("<div class=\"scroll\"><table><tr><th>check</th><th>at (s)</th><th>value</th><th>reference</th><th>tolerance</th><th>unit</th><th>result</th><th>source and basis</th></tr>\n");
-        for k in &c.checks {
-            let tol = match k.tolerance_kind {
-                ToleranceKind::Abs => format!("± {}", num(k.tolerance)),
-                ToleranceKind::Rel => format!("± {} %", num(100.0 * k.tolerance)),
-            };
-            let _ = writeln!(
-                h,
-                "<tr><td>{}<br><small>{}</small></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\">{}</td><td><small>{}<br><i>{}</i></small></td></tr>",
-                esc(&k.id),
-                esc(&k.metric),
-                k.at.map_or("–".into(), num),
-                num(k.value),
-                num(k.reference),
-                tol,
-                esc(&k.unit),
-                if k.pass { "pass" } else { "fail" },
-                if k.pass { "pass" } else { "fail" },
-                esc(&k.source),
-                esc(&k.basis)
-            );
-        }
-        h.push_str("</table></div>\n");
+        h.push_str(&checks_table(c));
     }
     h.push_str("</body></html>\n");
     h

@@ -3,6 +3,11 @@
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+/// Reads a number that serde_json wrote as `null` because it was NaN or infinite.
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
 /// How a tolerance is applied.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -23,10 +28,13 @@ pub struct Check {
     /// Simulated time the value refers to, s (none for whole-run metrics).
     pub at: Option<f64>,
     /// Measured value.
+    #[serde(deserialize_with = "nan_if_null")]
     pub value: f64,
     /// Reference value.
+    #[serde(deserialize_with = "nan_if_null")]
     pub reference: f64,
     /// Tolerance.
+    #[serde(deserialize_with = "nan_if_null")]
     pub tolerance: f64,
     /// Absolute or relative.
     pub tolerance_kind: ToleranceKind,
@@ -118,14 +126,18 @@ pub struct CaseResult {
     /// Steps taken.
     pub steps: u64,
     /// Simulated time reached, s.
+    #[serde(deserialize_with = "nan_if_null")]
     pub sim_time: f64,
     /// Wall-clock time of the whole case, s.
+    #[serde(deserialize_with = "nan_if_null")]
     pub wall_seconds: f64,
     /// Particle-steps per second of stepping (output excluded).
+    #[serde(deserialize_with = "nan_if_null")]
     pub particle_steps_per_second: f64,
     /// Neighbour passes over the fluid per step.
     pub force_passes_per_step: usize,
     /// Mean fluid neighbours per particle at the end.
+    #[serde(deserialize_with = "nan_if_null")]
     pub neighbours_per_particle: f64,
     /// Rayon threads.
     pub threads: usize,
@@ -133,6 +145,9 @@ pub struct CaseResult {
     pub git_commit: String,
     /// Kernel used.
     pub kernel: String,
+    /// Lattice spacing Δx, m (0 for derived results).
+    #[serde(default)]
+    pub dx: f64,
     /// How many steps each Δt limit governed (name → steps).
     pub dt_governing: std::collections::BTreeMap<String, u64>,
     /// Smallest and largest Δt taken, s.
@@ -197,6 +212,24 @@ pub fn read_results(dir: &Path) -> std::io::Result<Vec<CaseResult>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn nan_survives_a_round_trip_through_json() {
+        let c = Check::new(
+            "x",
+            "m",
+            None,
+            f64::NAN,
+            1.0,
+            0.1,
+            ToleranceKind::Abs,
+            "-",
+            "s",
+            "b",
+        );
+        let back: Check = serde_json::from_str(&serde_json::to_string(&c).unwrap()).unwrap();
+        assert!(back.value.is_nan() && !back.pass);
+    }
 
     #[test]
     fn pass_follows_from_the_numbers() {

@@ -53,6 +53,7 @@ pub fn error_result(name: &str, profile: Profile, message: String) -> CaseResult
         threads: rayon::current_num_threads(),
         git_commit: git_commit(),
         kernel: String::new(),
+        dx: 0.0,
         dt_governing: BTreeMap::new(),
         dt_range: [0.0, 0.0],
         checks: Vec::new(),
@@ -284,6 +285,7 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
         threads: rayon::current_num_threads(),
         git_commit: git_commit(),
         kernel: case.numerics.kernel.name().to_string(),
+        dx: case.numerics.dx,
         dt_governing: governing,
         dt_range: if dt_range[0].is_finite() {
             dt_range

@@ -32,10 +32,11 @@ fn quick_profile_writes_every_result_and_the_summary() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let cases = summary["cases"].as_array().unwrap();
-    let names: Vec<&str> = validation::cases::registry()
+    let mut names: Vec<&str> = validation::cases::registry()
         .iter()
         .map(|r| r.name)
         .collect();
+    names.extend(validation::cases::derived().iter().map(|d| d.name));
     assert_eq!(cases.len(), names.len(), "{stderr}");
     let mut snap = String::new();
     for (c, name) in cases.iter().zip(&names) {
@@ -72,14 +73,15 @@ fn quick_profile_writes_every_result_and_the_summary() {
             }
         }
         let dir = out.join(name);
-        assert!(
-            dir.join("result.json").is_file() && dir.join("series.csv").is_file(),
-            "{name}"
-        );
-        assert!(
-            dir.join("snapshot_t0.csv").is_file(),
-            "{name}: no initial snapshot"
-        );
+        assert!(dir.join("result.json").is_file(), "{name}");
+        let derived = validation::cases::derived().iter().any(|d| d.name == *name);
+        if !derived {
+            assert!(dir.join("series.csv").is_file(), "{name}: no series");
+            assert!(
+                dir.join("snapshot_t0.csv").is_file(),
+                "{name}: no initial snapshot"
+            );
+        }
         // Rounded summary for the regression snapshot (throughput and wall time excluded:
         // they are measurements of the machine, not of the physics).
         snap.push_str(&format!(
@@ -113,8 +115,66 @@ fn quick_profile_writes_every_result_and_the_summary() {
         }
     }
     assert!(out.join("index.html").is_file());
+    every_link_resolves(&out);
+    comparing_a_run_with_itself_flips_nothing(&out);
     insta::assert_snapshot!(snap);
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// Every `href` and `src` of the report's pages names a file that exists, relative to the
+/// page (the report works offline from its folder), and every PNG is under 300 KB.
+fn every_link_resolves(out: &Path) {
+    let mut pages = vec![out.join("index.html")];
+    for e in std::fs::read_dir(out).unwrap().flatten() {
+        let p = e.path().join("index.html");
+        if p.is_file() {
+            pages.push(p);
+        }
+    }
+    let mut links = 0;
+    for page in &pages {
+        let html = std::fs::read_to_string(page).unwrap();
+        assert!(
+            !html.contains("http://") && !html.contains("https://"),
+            "{}: network link",
+            page.display()
+        );
+        for attr in ["href=\"", "src=\""] {
+            for part in html.split(attr).skip(1) {
+                let target = part.split('"').next().unwrap();
+                let file = target.split('#').next().unwrap();
+                if file.is_empty() {
+                    continue;
+                }
+                let path = page.parent().unwrap().join(file);
+                assert!(
+                    path.is_file(),
+                    "{} links to missing {}",
+                    page.display(),
+                    file
+                );
+                if file.ends_with(".png") {
+                    let size = std::fs::metadata(&path).unwrap().len();
+                    assert!(size < 300 * 1024, "{file}: {size} bytes");
+                }
+                links += 1;
+            }
+        }
+    }
+    assert!(links > pages.len(), "the pages link to nothing");
+}
+
+fn comparing_a_run_with_itself_flips_nothing(out: &Path) {
+    let o = Command::new(env!("CARGO_BIN_EXE_validation"))
+        .arg("compare")
+        .arg(out)
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.trim_end().ends_with("0 checks flipped"), "{text}");
+    assert!(out.join("compare.html").is_file());
 }
 
 #[test]

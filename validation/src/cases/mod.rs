@@ -116,6 +116,31 @@ pub fn registry() -> Vec<Registered> {
     r
 }
 
+/// A result computed from other results (a convergence study over resolutions).
+pub struct Derived {
+    /// Name, also the output folder.
+    pub name: &'static str,
+    /// One line for `list`.
+    pub summary: &'static str,
+    /// The results it needs, coarse to fine.
+    pub inputs: Vec<&'static str>,
+    /// Builds it from the inputs (in the order of `inputs`).
+    pub derive: fn(&str, &[crate::results::CaseResult]) -> crate::results::CaseResult,
+}
+
+/// Every derived result.
+pub fn derived() -> Vec<Derived> {
+    vec![Derived {
+        name: "laplace-drop-convergence",
+        summary: "observed order of convergence and GCI of the Laplace drop over three resolutions",
+        inputs: surface::LAPLACE_LEVELS
+            .iter()
+            .map(|(l, _, _)| &*Box::leak(format!("laplace-drop-{l}").into_boxed_str()))
+            .collect(),
+        derive: crate::convergence::derive,
+    }]
+}
+
 /// A case by name.
 pub fn find(name: &str) -> Option<Registered> {
     registry().into_iter().find(|c| c.name == name)

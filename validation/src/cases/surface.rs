@@ -220,6 +220,7 @@ const ASSUMED: &str = "assumed, not from data: fixed before the first run and ne
 /// removes what is left).
 pub struct Laplace {
     phase: u8,
+    dx: f64,
     sigma: f64,
     h: f64,
     two_phase: bool,
@@ -230,6 +231,7 @@ impl Laplace {
     fn new(case: &Case, phase: u8) -> Self {
         Laplace {
             phase,
+            dx: case.numerics.dx,
             sigma: sigma(case),
             h: case.numerics.eta * case.numerics.dx,
             two_phase: case.phases.len() > 1,
@@ -290,7 +292,7 @@ impl Observer for Laplace {
             0.0
         };
         let vmax = f.vel.iter().map(|v| v.norm()).fold(0.0, f64::max);
-        let round = roundness(&b.boundary, [b.centre.x, b.centre.y], b.area);
+        let round = roundness(&b.boundary, [b.centre.x, b.centre.y], b.area, self.dx);
         vec![
             r,
             mean,
@@ -437,8 +439,8 @@ impl Observer for Relaxation {
             self.corner_share = Some(if all > 0.0 { near / all } else { f64::NAN });
         }
         let b = body(sim, self.phase);
-        let round = roundness(&b.boundary, [b.centre.x, b.centre.y], b.area);
-        let r = round.mean_radius + 0.5 * self.dx;
+        let round = roundness(&b.boundary, [b.centre.x, b.centre.y], b.area, self.dx);
+        let r = round.mean_radius + 0.5 * self.dx; // outermost particles sit Δx/2 inside
         let r_area = (b.area / std::f64::consts::PI).sqrt();
         let p_in = mean_pressure(sim, self.phase, b.centre, 0.0, 0.5 * r, 0.0);
         let p_out = if self.bubble {

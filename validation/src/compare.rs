@@ -1,0 +1,147 @@
+//! `validation compare BASE NEW`: two result folders side by side: every check's change,
+//! the checks that flipped, status changes and the throughput ratio, as text and HTML.
+
+use crate::report::{esc, num, status_name, CSS};
+use crate::results::{read_results, write_atomic, CaseResult};
+use std::fmt::Write;
+use std::path::Path;
+
+/// One case in both folders.
+pub struct Row<'a> {
+    /// Case name.
+    pub case: &'a str,
+    /// Result in BASE, if any.
+    pub base: Option<&'a CaseResult>,
+    /// Result in NEW, if any.
+    pub new: Option<&'a CaseResult>,
+}
+
+/// Pairs the cases of two result sets by name (BASE order, then cases only in NEW).
+pub fn pair<'a>(base: &'a [CaseResult], new: &'a [CaseResult]) -> Vec<Row<'a>> {
+    let mut rows: Vec<Row> = base
+        .iter()
+        .map(|b| Row {
+            case: &b.case,
+            base: Some(b),
+            new: new.iter().find(|n| n.case == b.case),
+        })
+        .collect();
+    rows.extend(
+        new.iter()
+            .filter(|n| !base.iter().any(|b| b.case == n.case))
+            .map(|n| Row {
+                case: &n.case,
+                base: None,
+                new: Some(n),
+            }),
+    );
+    rows
+}
+
+/// The comparison as text (returned) and as `out_html`.
+pub fn compare(
+    base_dir: &Path,
+    new_dir: &Path,
+    out_html: &Path,
+) -> std::io::Result<(String, usize)> {
+    let base = read_results(base_dir)?;
+    let new = read_results(new_dir)?;
+    let rows = pair(&base, &new);
+    let mut text = String::new();
+    let mut flipped = 0usize;
+    let mut html = String::new();
+    let _ = write!(
+        html,
+        "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>compare</title><style>{CSS}</style></head><body>\n<h1>Comparison</h1><p>BASE <code>{}</code> against NEW <code>{}</code>.</p>\n<div class=\"scroll\"><table><tr><th>case</th><th>check</th><th>base</th><th>new</th><th>change</th><th>base → new</th></tr>\n",
+        esc(&base_dir.display().to_string()),
+        esc(&new_dir.display().to_string())
+    );
+    for r in &rows {
+        let (b, n) = (r.base, r.new);
+        let status = |x: Option<&CaseResult>| x.map_or("absent", |c| status_name(c.status));
+        let ratio = match (b, n) {
+            (Some(b), Some(n)) if b.particle_steps_per_second > 0.0 => {
+                n.particle_steps_per_second / b.particle_steps_per_second
+            }
+            _ => f64::NAN,
+        };
+        let _ = writeln!(
+            text,
+            "{}: {} -> {}, throughput x{:.3} ({} -> {} particle-steps/s)",
+            r.case,
+            status(b),
+            status(n),
+            ratio,
+            b.map_or("-".into(), |c| format!(
+                "{:.3e}",
+                c.particle_steps_per_second
+            )),
+            n.map_or("-".into(), |c| format!(
+                "{:.3e}",
+                c.particle_steps_per_second
+            )),
+        );
+        let _ = writeln!(
+            html,
+            "<tr><td><b>{}</b></td><td>status, throughput ×{:.3}</td><td class=\"{2}\">{2}</td><td class=\"{3}\">{3}</td><td></td><td></td></tr>",
+            esc(r.case),
+            ratio,
+            status(b),
+            status(n)
+        );
+        let mut ids: Vec<&str> = b
+            .into_iter()
+            .flat_map(|c| c.checks.iter().map(|k| k.id.as_str()))
+            .collect();
+        for k in n.into_iter().flat_map(|c| c.checks.iter()) {
+            if !ids.contains(&k.id.as_str()) {
+                ids.push(&k.id);
+            }
+        }
+        for id in ids {
+            let kb = b.and_then(|c| c.checks.iter().find(|k| k.id == id));
+            let kn = n.and_then(|c| c.checks.iter().find(|k| k.id == id));
+            let pf = |k: Option<&crate::results::Check>| {
+                k.map_or("absent", |k| if k.pass { "pass" } else { "fail" })
+            };
+            let flip = kb.map(|k| k.pass) != kn.map(|k| k.pass);
+            if flip {
+                flipped += 1;
+            }
+            let change = match (kb, kn) {
+                (Some(x), Some(y)) => num(y.value - x.value),
+                _ => "–".into(),
+            };
+            let _ = writeln!(
+                text,
+                "  {}{}: {} -> {} ({}){}",
+                if flip { "FLIPPED " } else { "" },
+                id,
+                kb.map_or("-".into(), |k| num(k.value)),
+                kn.map_or("-".into(), |k| num(k.value)),
+                change,
+                if flip {
+                    format!(" {} -> {}", pf(kb), pf(kn))
+                } else {
+                    String::new()
+                }
+            );
+            let _ = writeln!(
+                html,
+                "<tr><td></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}{} → <span class=\"{}\">{}</span></td></tr>",
+                esc(id),
+                kb.map_or("–".into(), |k| num(k.value)),
+                kn.map_or("–".into(), |k| num(k.value)),
+                change,
+                if flip { "<b>flipped</b>: " } else { "" },
+                pf(kb),
+                pf(kn),
+                pf(kn)
+            );
+        }
+    }
+    let _ = writeln!(text, "{flipped} checks flipped");
+    html.push_str("</table></div></body></html>\n");
+    write_atomic(out_html, html.as_bytes())?;
+    Ok((text, flipped))
+}

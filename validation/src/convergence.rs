@@ -1,0 +1,128 @@
+//! Convergence studies: a metric's values over resolutions, the observed order of
+//! convergence of its error, and Roache's grid convergence index (GCI, safety factor 1.25).
+
+use crate::metrics::{gci, observed_order};
+use crate::results::{CaseResult, Check, Status, ToleranceKind};
+use std::collections::BTreeMap;
+
+/// One metric over resolutions.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Study {
+    /// Check id in the input results.
+    pub check: String,
+    /// Δx per resolution, m (coarse to fine).
+    pub dx: Vec<f64>,
+    /// Values.
+    pub values: Vec<f64>,
+    /// References.
+    pub references: Vec<f64>,
+    /// Relative errors |value − reference| / |reference|.
+    pub errors: Vec<f64>,
+    /// Observed order from the two finest.
+    pub order: f64,
+    /// GCI of the finest value.
+    pub gci: f64,
+}
+
+/// Builds the derived result `name` from resolution results (coarse to fine): for each
+/// check the inputs share with a non-zero reference, the observed order of its relative
+/// error, checked against first order.
+pub fn derive(name: &str, inputs: &[CaseResult]) -> CaseResult {
+    let first = &inputs[0];
+    let mut out = CaseResult {
+        case: name.to_string(),
+        profile: first.profile.clone(),
+        status: Status::Pass,
+        particles: inputs.iter().map(|r| r.particles).max().unwrap_or(0),
+        steps: inputs.iter().map(|r| r.steps).sum(),
+        sim_time: first.sim_time,
+        wall_seconds: inputs.iter().map(|r| r.wall_seconds).sum(),
+        particle_steps_per_second: {
+            let ps: f64 = inputs
+                .iter()
+                .map(|r| r.particle_steps_per_second * r.wall_seconds)
+                .sum();
+            ps / inputs.iter().map(|r| r.wall_seconds).sum::<f64>().max(1e-9)
+        },
+        force_passes_per_step: first.force_passes_per_step,
+        neighbours_per_particle: first.neighbours_per_particle,
+        threads: first.threads,
+        git_commit: first.git_commit.clone(),
+        kernel: first.kernel.clone(),
+        dx: 0.0,
+        dt_governing: BTreeMap::new(),
+        dt_range: [0.0, 0.0],
+        checks: Vec::new(),
+        divergence: None,
+        error: None,
+        extra: serde_json::Value::Null,
+    };
+    if let Some(bad) = inputs
+        .iter()
+        .find(|r| r.status == Status::Diverged || r.status == Status::Error)
+    {
+        out.status = Status::Error;
+        out.error = Some(
+            format!(
+                "input {} is {:?}: no convergence study",
+                bad.case, bad.status
+            )
+            .to_lowercase(),
+        );
+        return out;
+    }
+    let mut studies = Vec::new();
+    for c in &first.checks {
+        if c.reference == 0.0 {
+            continue;
+        }
+        let mut dx = vec![];
+        let mut values = vec![];
+        let mut refs = vec![];
+        for r in inputs {
+            if let Some(k) = r.checks.iter().find(|k| k.id == c.id) {
+                dx.push(r.dx);
+                values.push(k.value);
+                refs.push(k.reference);
+            }
+        }
+        if dx.len() != inputs.len() {
+            continue;
+        }
+        let errors: Vec<f64> = values
+            .iter()
+            .zip(&refs)
+            .map(|(v, r)| ((v - r) / r).abs())
+            .collect();
+        let order = observed_order(&dx, &errors);
+        let g = gci(&dx, &values, order.max(0.5));
+        out.checks.push(Check::new(
+            format!("order:{}", c.id),
+            format!("observed order of convergence of the relative error of {} (GCI of the finest: {:.2} %)", c.id, 100.0 * g),
+            None,
+            order,
+            1.0,
+            0.5,
+            ToleranceKind::Abs,
+            "-",
+            format!("resolutions Δx = {:?} m", dx),
+            "assumed: first order expected of a quadratic fit to particles offset by up to Δx/2 from the interface",
+        ));
+        studies.push(Study {
+            check: c.id.clone(),
+            dx,
+            values,
+            references: refs,
+            errors,
+            order,
+            gci: g,
+        });
+    }
+    out.status = if out.checks.iter().all(|c| c.pass) {
+        Status::Pass
+    } else {
+        Status::Fail
+    };
+    out.extra = serde_json::json!({ "studies": studies });
+    out
+}
