@@ -129,6 +129,11 @@ pub struct Params {
     /// Reading of Eq. 7's magnitude.
     #[serde(default)]
     pub magnitude: Magnitude,
+    /// Average each particle's curvature over the fitted interface particles of its stencil
+    /// (weights (1 − (r/R_fit)²)²) before the force is formed ("regression or smoothing",
+    /// Section 2.2).
+    #[serde(default = "yes")]
+    pub smooth_curvature: bool,
 }
 
 #[inline(always)]
@@ -391,6 +396,9 @@ pub fn compute<K: Kernel>(
                 Magnitude::Literal => 2.0 * sigma * k * nn,
             };
         });
+    if prm.smooth_curvature {
+        smooth_curvature(prm, fluid, grid, &sorted, state, &mut scratch.force);
+    }
     for (f, k) in state.flag.iter_mut().zip(&state.kappa) {
         if k.is_nan() {
             *f = Interface::NoFit;
@@ -403,6 +411,67 @@ pub fn compute<K: Kernel>(
     }
     if prm.spreading == Spreading::Kernel {
         spread(fluid, nb, state, scratch);
+    }
+}
+
+/// Replaces κ_i by its weighted mean over the fitted same-phase interface particles within
+/// the fit radius and rescales the force accordingly (the direction is kept).
+fn smooth_curvature(
+    prm: &Params,
+    fluid: &Fluid,
+    grid: &CellGrid,
+    sorted: &[u32],
+    state: &mut SurfaceState,
+    tmp: &mut Vec<V2>,
+) {
+    let Fluid { pos, h, phase, .. } = fluid;
+    let kappa = &state.kappa;
+    let flags = &state.flag;
+    // tmp.x holds the smoothed κ (tmp is a reused V2 buffer).
+    tmp.clear();
+    tmp.resize(kappa.len(), V2::zeros());
+    tmp.par_iter_mut()
+        .enumerate()
+        .with_min_len(64)
+        .for_each(|(i, out)| {
+            let fitted = |j: usize| {
+                matches!(flags[j], Interface::Interface | Interface::FreeSurface)
+                    && kappa[j].is_finite()
+            };
+            if !fitted(i) {
+                out.x = kappa[i];
+                return;
+            }
+            let rfit = prm.fit_radius * h[i];
+            let (mut s, mut w) = (kappa[i], 1.0);
+            grid.for_each_candidate_range(pos[i], |range| {
+                for k in range {
+                    let j = sorted[k] as usize;
+                    if j != i && phase[j] == phase[i] && fitted(j) {
+                        let r = (pos[j] - pos[i]).norm();
+                        if r < rfit {
+                            let q = r / rfit;
+                            let wj = (1.0 - q * q) * (1.0 - q * q);
+                            s += wj * kappa[j];
+                            w += wj;
+                        }
+                    }
+                }
+            });
+            out.x = s / w;
+        });
+    for i in 0..kappa.len() {
+        let k_old = state.kappa[i];
+        let k_new = tmp[i].x;
+        if k_old.is_finite() && k_old > 0.0 {
+            state.accel[i] *= k_new / k_old;
+        } else if k_old == 0.0 && k_new > 0.0 {
+            // A straight piece in a curved neighbourhood keeps no force: its normal is
+            // undefined.
+        }
+        if k_old.is_finite() {
+            state.kappa[i] = if k_old > 0.0 { k_new } else { k_old };
+        }
     }
 }
 
