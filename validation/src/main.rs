@@ -33,6 +33,24 @@ enum Command {
     Report(ReportArgs),
     /// Compare two result folders: every check's change, flipped checks, throughput ratio.
     Compare(CompareArgs),
+    /// Time whole steps of a case and print one JSON object (throughput).
+    Bench(BenchArgs),
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// Registered case name or case file (default: the wet dam break with Wendland C2).
+    #[arg(long, default_value = "dam-break-wet-wendland-c2")]
+    case: String,
+    /// Target particle count: Δx is scaled from the standard profile to reach it.
+    #[arg(long)]
+    particles: Option<usize>,
+    /// Steps to time (after 10 warm-up steps).
+    #[arg(long, default_value_t = 200)]
+    steps: u64,
+    /// Override a case key (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_set)]
+    sets: Vec<(String, String)>,
 }
 
 #[derive(Args)]
@@ -208,6 +226,75 @@ fn exit_for(results: &[CaseResult]) -> ExitCode {
     }
 }
 
+fn bench(a: BenchArgs) -> ExitCode {
+    let load = |sets: &[(String, String)]| -> Result<solver::case::Case, String> {
+        match cases::find(&a.case) {
+            Some(reg) => reg.load(Profile::Standard, sets).map_err(|e| e.to_string()),
+            None => solver::case::Case::from_file_with_overrides(Path::new(&a.case), sets).map_err(|e| e.to_string()),
+        }
+    };
+    let mut case = match load(&a.sets) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    if let Some(n) = a.particles {
+        let est = case.estimated_particles().max(1.0);
+        let dx = case.numerics.dx * (est / n as f64).sqrt();
+        let mut sets = a.sets.clone();
+        sets.push(("numerics.dx".into(), format!("{dx:e}")));
+        case = match load(&sets) {
+            Ok(c) => c,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::from(2);
+            }
+        };
+    }
+    let mut sim = match solver::sim::Simulation::new(&case) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let mut run = |steps: u64| -> Result<f64, String> {
+        let t0 = std::time::Instant::now();
+        for _ in 0..steps {
+            sim.step().map_err(|e| e.to_string())?;
+        }
+        Ok(t0.elapsed().as_secs_f64())
+    };
+    if let Err(e) = run(10) {
+        eprintln!("error: warm-up: {e}");
+        return ExitCode::from(2);
+    }
+    let seconds = match run(a.steps) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let n = sim.n_fluid();
+    let out = serde_json::json!({
+        "case": a.case,
+        "particles": n,
+        "steps": a.steps,
+        "seconds": seconds,
+        "particle_steps_per_second": n as f64 * a.steps as f64 / seconds,
+        "threads": rayon::current_num_threads(),
+        "neighbours_per_particle": sim.mean_neighbours(),
+        "force_passes_per_step": sim.force_passes_per_step(),
+        "kernel": case.numerics.kernel.name(),
+        "dx": case.numerics.dx,
+    });
+    println!("{out}");
+    ExitCode::SUCCESS
+}
+
 /// Computes every derived result whose inputs are all in `out`, writes it, prints it.
 fn derive_all(out: &Path) -> Vec<CaseResult> {
     let have = read_results(out).unwrap_or_default();
@@ -299,6 +386,7 @@ fn main() -> ExitCode {
             }
             exit_for(&results)
         }
+        Command::Bench(a) => bench(a),
         Command::Compare(a) => {
             let html = a.html.unwrap_or_else(|| a.new.join("compare.html"));
             match validation::compare::compare(&a.base, &a.new, &html) {

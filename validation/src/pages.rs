@@ -65,7 +65,8 @@ pub fn write_case_page(dir: &Path, r: &CaseResult) -> std::io::Result<()> {
         let t = col("t").unwrap_or(0);
         let refs: Vec<&str> = REFERENCE_COLUMNS.iter().map(|x| x.1).collect();
         for (k, name) in cols.iter().enumerate() {
-            if k == t || refs.contains(&name.as_str()) {
+            // T is only a rescaled time (the dry dam break plots Z against it below).
+            if k == t || refs.contains(&name.as_str()) || name == "T" {
                 continue;
             }
             let pts: Vec<(f64, f64)> = rows.iter().map(|row| (row[t], row[k])).collect();
