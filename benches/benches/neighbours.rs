@@ -14,7 +14,10 @@ fn points(n: usize, clustered: bool) -> (Vec<V2>, Vec<f64>) {
     let pos: Vec<V2> = (0..n)
         .map(|k| {
             if clustered && k % 4 == 0 {
-                let (r, t) = (0.1 * rng.gen::<f64>().sqrt(), rng.gen::<f64>() * std::f64::consts::TAU);
+                let (r, t) = (
+                    0.1 * rng.gen::<f64>().sqrt(),
+                    rng.gen::<f64>() * std::f64::consts::TAU,
+                );
                 V2::new(0.5 + r * t.cos(), 0.5 + r * t.sin())
             } else {
                 V2::new(rng.gen(), rng.gen())
@@ -34,13 +37,19 @@ fn search(c: &mut Criterion) {
             g.throughput(Throughput::Elements(n as u64));
             let mut grid = CellGrid::new(V2::new(0.0, 0.0), V2::new(1.0, 1.0), 2.0 * h[0]);
             let (mut keys, mut perm) = (Vec::new(), Vec::new());
-            g.bench_function(BenchmarkId::new("sort", &label), |b| b.iter(|| grid.sort(&pos0, &mut keys, &mut perm)));
+            g.bench_function(BenchmarkId::new("sort", &label), |b| {
+                b.iter(|| grid.sort(&pos0, &mut keys, &mut perm))
+            });
             grid.sort(&pos0, &mut keys, &mut perm);
             let pos: Vec<V2> = perm.iter().map(|&k| pos0[k as usize]).collect();
             let mut lists = ChunkedLists::default();
-            g.bench_function(BenchmarkId::new("lists", &label), |b| b.iter(|| grid_neighbours(&grid, &pos, &h, &mut lists)));
+            g.bench_function(BenchmarkId::new("lists", &label), |b| {
+                b.iter(|| grid_neighbours(&grid, &pos, &h, &mut lists))
+            });
             if n <= 10_000 {
-                g.bench_function(BenchmarkId::new("brute_force", &label), |b| b.iter(|| brute_force(&pos, &h)));
+                g.bench_function(BenchmarkId::new("brute_force", &label), |b| {
+                    b.iter(|| brute_force(&pos, &h))
+                });
             }
         }
     }

@@ -9,7 +9,10 @@ const WET: &str = include_str!("../../validation/cases/dam-break-wet.toml");
 const DROP: &str = include_str!("../../validation/cases/laplace-drop.toml");
 
 fn case(text: &str, sets: &[(&str, String)]) -> Case {
-    let o: Vec<(String, String)> = sets.iter().map(|(k, v)| (k.to_string(), v.clone())).collect();
+    let o: Vec<(String, String)> = sets
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.clone()))
+        .collect();
     Case::from_toml_str(text, "bench.toml", &o).expect("bench case loads")
 }
 
@@ -24,6 +27,7 @@ fn steps(c: &mut Criterion) {
                 ("numerics.dx", dx.to_string()),
                 ("domain.max[0]", "1.5".into()),
                 ("blocks[1].shape.max[0]", "1.5".into()),
+                ("time.step", "{ mode = \"adaptive\", cfl = 0.25 }".into()),
             ],
         );
         let mut sim = Simulation::new(&k).unwrap();
@@ -33,11 +37,15 @@ fn steps(c: &mut Criterion) {
     let k = case(DROP, &[("numerics.dx", "0.005".into())]);
     let mut sim = Simulation::new(&k).unwrap();
     g.throughput(Throughput::Elements(sim.n_fluid() as u64));
-    g.bench_function("laplace-drop-40k-with-surface-tension", |b| b.iter(|| sim.step().unwrap()));
+    g.bench_function("laplace-drop-40k-with-surface-tension", |b| {
+        b.iter(|| sim.step().unwrap())
+    });
     let mut k = case(DROP, &[("numerics.dx", "0.005".into())]);
     k.physics.surface_tension = None;
     let mut sim = Simulation::new(&k).unwrap();
-    g.bench_function("laplace-drop-40k-without-surface-tension", |b| b.iter(|| sim.step().unwrap()));
+    g.bench_function("laplace-drop-40k-without-surface-tension", |b| {
+        b.iter(|| sim.step().unwrap())
+    });
     g.finish();
 }
 

@@ -42,7 +42,8 @@ struct BenchArgs {
     /// Registered case name or case file (default: the wet dam break with Wendland C2).
     #[arg(long, default_value = "dam-break-wet-wendland-c2")]
     case: String,
-    /// Target particle count: Δx is scaled from the standard profile to reach it.
+    /// Target particle count: Δx is scaled from the standard profile to reach it, and the
+    /// step becomes adaptive (CFL 0.25).
     #[arg(long)]
     particles: Option<usize>,
     /// Steps to time (after 10 warm-up steps).
@@ -230,7 +231,8 @@ fn bench(a: BenchArgs) -> ExitCode {
     let load = |sets: &[(String, String)]| -> Result<solver::case::Case, String> {
         match cases::find(&a.case) {
             Some(reg) => reg.load(Profile::Standard, sets).map_err(|e| e.to_string()),
-            None => solver::case::Case::from_file_with_overrides(Path::new(&a.case), sets).map_err(|e| e.to_string()),
+            None => solver::case::Case::from_file_with_overrides(Path::new(&a.case), sets)
+                .map_err(|e| e.to_string()),
         }
     };
     let mut case = match load(&a.sets) {
@@ -245,6 +247,11 @@ fn bench(a: BenchArgs) -> ExitCode {
         let dx = case.numerics.dx * (est / n as f64).sqrt();
         let mut sets = a.sets.clone();
         sets.push(("numerics.dx".into(), format!("{dx:e}")));
+        // A rescaled Δx needs its own stable step: a fixed one would break the acoustic limit.
+        sets.push((
+            "time.step".into(),
+            "{ mode = \"adaptive\", cfl = 0.25 }".into(),
+        ));
         case = match load(&sets) {
             Ok(c) => c,
             Err(e) => {
