@@ -51,6 +51,7 @@
 #![deny(missing_docs)]
 
 pub mod case;
+pub mod checkpoint;
 pub mod eos;
 pub mod error;
 pub mod kernel;

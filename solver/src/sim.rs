@@ -167,6 +167,20 @@ impl Simulation {
         Ok(sim)
     }
 
+    /// Recomputes the derived state (neighbours, walls, surface, sound speed) after the
+    /// columns were restored from a checkpoint, keeping the stored rates a and dρ/dt, which
+    /// the next step uses and which this recomputation reproduces bit for bit anyway.
+    pub fn refresh_after_restore(&mut self) {
+        let (acc, drho) = (self.fluid.acc.clone(), self.fluid.drho.clone());
+        let ids = self.fluid.id.clone();
+        self.compute_derivatives();
+        // The store was saved in cell order, so the sort kept the order.
+        if self.fluid.id == ids {
+            self.fluid.acc = acc;
+            self.fluid.drho = drho;
+        }
+    }
+
     /// Number of fluid particles.
     pub fn n_fluid(&self) -> usize {
         self.fluid.len()

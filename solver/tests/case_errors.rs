@@ -226,3 +226,38 @@ fn a_case_round_trips_through_toml() {
     let again = Case::from_toml_str(&case.to_toml(), "again.toml", &[]).unwrap();
     assert_eq!(case, again);
 }
+
+mod fuzz {
+    use proptest::prelude::*;
+    use solver::case::Case;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(400))]
+        /// Arbitrary text never panics the loader.
+        #[test]
+        fn arbitrary_text_never_panics(text in ".{0,400}") {
+            let _ = Case::from_toml_str(&text, "fuzz.toml", &[]);
+        }
+
+        /// The good case with random edits (a span replaced by random TOML-ish text) never
+        /// panics, and whatever it says names the file.
+        #[test]
+        fn mutated_cases_never_panic(start in 0usize..1200, len in 0usize..40, with in "[\\[\\]{}=,.0-9a-z\"\\- \n]{0,30}") {
+            let good = super::GOOD;
+            let a = start.min(good.len());
+            let b = (a + len).min(good.len());
+            if good.is_char_boundary(a) && good.is_char_boundary(b) {
+                let text = format!("{}{}{}", &good[..a], with, &good[b..]);
+                if let Err(e) = Case::from_toml_str(&text, "fuzz.toml", &[]) {
+                    prop_assert!(e.to_string().starts_with("fuzz.toml"));
+                }
+            }
+        }
+
+        /// Random overrides never panic either.
+        #[test]
+        fn random_overrides_never_panic(key in "[a-z_\\[\\]0-9.]{0,30}", value in ".{0,20}") {
+            let _ = Case::from_toml_str(super::GOOD, "good.toml", &[(key, value)]);
+        }
+    }
+}

@@ -87,6 +87,19 @@ struct RunArgs {
     case: String,
     #[command(flatten)]
     common: Common,
+    /// Write a checkpoint (OUT/CASE/checkpoint.bin) every this many simulated seconds.
+    #[arg(long, value_name = "SIM_SECONDS", value_parser = parse_positive)]
+    checkpoint_every: Option<f64>,
+    /// Continue from the case's last checkpoint, if there is one.
+    #[arg(long)]
+    resume: bool,
+}
+
+fn parse_positive(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v > 0.0 && v.is_finite() => Ok(v),
+        _ => Err(format!("`{s}` is not a positive number of seconds")),
+    }
 }
 
 #[derive(Args)]
@@ -137,6 +150,8 @@ fn job_for(name: &str, c: &Common) -> Result<Job<'static>, Box<CaseResult>> {
             case,
             file: reg.file.to_string(),
             observer,
+            checkpoint_every: None,
+            resume: false,
         });
     }
     let path = Path::new(name);
@@ -154,6 +169,8 @@ fn job_for(name: &str, c: &Common) -> Result<Job<'static>, Box<CaseResult>> {
             case,
             file: name.to_string(),
             observer: Box::new(Generic),
+            checkpoint_every: None,
+            resume: false,
         });
     }
     let names: Vec<&str> = cases::registry().iter().map(|r| r.name).collect();
@@ -358,7 +375,11 @@ fn main() -> ExitCode {
         }
         Command::Run(a) => {
             let result = match job_for(&a.case, &a.common) {
-                Ok(job) => runner::run(job, &a.common.out, a.common.quiet),
+                Ok(mut job) => {
+                    job.checkpoint_every = a.checkpoint_every;
+                    job.resume = a.resume;
+                    runner::run(job, &a.common.out, a.common.quiet)
+                }
                 Err(r) => *r,
             };
             print_result(&result);

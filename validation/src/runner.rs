@@ -23,7 +23,26 @@ pub struct Job<'a> {
     pub file: String,
     /// Observer.
     pub observer: Box<dyn Observer + 'a>,
+    /// Write a checkpoint every this many simulated seconds.
+    pub checkpoint_every: Option<f64>,
+    /// Continue from `checkpoint.bin` in the case folder if there is one.
+    pub resume: bool,
 }
+
+/// Runner state carried in a checkpoint's extra blob.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct RunnerState {
+    rows: Vec<Vec<u64>>,
+    next_out: u64,
+    snap_idx: usize,
+    governing: BTreeMap<String, u64>,
+    dt_range: [u64; 2],
+    step_seconds: f64,
+    observer: serde_json::Value,
+}
+
+/// File name of a case's checkpoint.
+pub const CHECKPOINT: &str = "checkpoint.bin";
 
 /// The commit of the working tree, or "unknown".
 pub fn git_commit() -> String {
@@ -63,7 +82,8 @@ pub fn error_result(name: &str, profile: Profile, message: String) -> CaseResult
     }
 }
 
-/// Writes the fluid state as CSV (id, phase, block, x, y, u, v, rho, p, h, mass).
+/// Writes the fluid state as CSV (id, phase, block, x, y, u, v, rho, p, h, mass), numbers in
+/// their shortest round-trip form (equal text means equal bits).
 pub fn write_snapshot(path: &Path, f: &Fluid) -> std::io::Result<()> {
     let mut w = csv::Writer::from_writer(Vec::with_capacity(f.len() * 120));
     w.write_record([
@@ -76,14 +96,14 @@ pub fn write_snapshot(path: &Path, f: &Fluid) -> std::io::Result<()> {
             f.id[i].to_string(),
             f.phase[i].to_string(),
             f.block[i].to_string(),
-            format!("{:.9e}", f.pos[i].x),
-            format!("{:.9e}", f.pos[i].y),
-            format!("{:.6e}", f.vel[i].x),
-            format!("{:.6e}", f.vel[i].y),
-            format!("{:.9e}", f.rho[i]),
-            format!("{:.6e}", f.p[i]),
-            format!("{:.6e}", f.h[i]),
-            format!("{:.6e}", f.mass[i]),
+            format!("{}", f.pos[i].x),
+            format!("{}", f.pos[i].y),
+            format!("{}", f.vel[i].x),
+            format!("{}", f.vel[i].y),
+            format!("{}", f.rho[i]),
+            format!("{}", f.p[i]),
+            format!("{}", f.h[i]),
+            format!("{}", f.mass[i]),
         ])?;
     }
     let bytes = w
@@ -96,7 +116,7 @@ fn write_series(path: &Path, s: &Series) -> std::io::Result<()> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(&s.columns)?;
     for r in &s.rows {
-        w.write_record(r.iter().map(|v| format!("{v:.9e}")))?;
+        w.write_record(r.iter().map(|v| format!("{v}")))?;
     }
     let bytes = w
         .into_inner()
@@ -164,6 +184,8 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
         case,
         file,
         mut observer,
+        checkpoint_every,
+        resume,
     } = job;
     let dir = out.join(&name);
     if let Err(e) = std::fs::create_dir_all(&dir) {
@@ -174,9 +196,41 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
         );
     }
     let _ = write_atomic(&dir.join("case.toml"), case.to_toml().as_bytes());
-    let mut sim = match Simulation::new_named(&case, &file) {
-        Ok(s) => s,
-        Err(e) => return error_result(&name, profile, e.to_string()),
+    let ckpt_path = dir.join(CHECKPOINT);
+    let restored = if resume && ckpt_path.is_file() {
+        let bytes = match std::fs::read(&ckpt_path) {
+            Ok(b) => b,
+            Err(e) => {
+                return error_result(
+                    &name,
+                    profile,
+                    format!("{}: cannot read: {e}", ckpt_path.display()),
+                )
+            }
+        };
+        match solver::checkpoint::from_bytes(&case, &bytes, &ckpt_path.display().to_string()) {
+            Ok((sim, extra)) => match serde_json::from_slice::<RunnerState>(&extra) {
+                Ok(state) => Some((sim, state)),
+                Err(e) => {
+                    return error_result(
+                        &name,
+                        profile,
+                        format!("{}: runner state unreadable: {e}", ckpt_path.display()),
+                    )
+                }
+            },
+            Err(e) => return error_result(&name, profile, e.to_string()),
+        }
+    } else {
+        None
+    };
+    let fresh = restored.is_none();
+    let (mut sim, state) = match restored {
+        Some((s, st)) => (s, Some(st)),
+        None => match Simulation::new_named(&case, &file) {
+            Ok(s) => (s, None),
+            Err(e) => return error_result(&name, profile, e.to_string()),
+        },
     };
     let mut series = Series {
         columns: vec!["t".into()],
@@ -188,21 +242,53 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
         row.extend(obs.sample(sim));
         series.rows.push(row);
     };
-    sample(&sim, &mut observer, &mut series);
     let mut snap_times = observer.snapshot_times();
     snap_times.sort_by(f64::total_cmp);
-    let mut snap_idx = 0;
     let interval = case.time.output_interval;
+    let mut snap_idx = 0;
     let mut next_out = interval;
     let mut governing: BTreeMap<String, u64> = BTreeMap::new();
     let mut dt_range = [f64::INFINITY, 0.0f64];
     let mut step_seconds = 0.0;
-    let mut last_good: Option<(f64, Fluid)> = Some((0.0, sim.fluid.clone()));
+    match state {
+        Some(st) => {
+            series.rows = st
+                .rows
+                .iter()
+                .map(|r| r.iter().map(|b| f64::from_bits(*b)).collect())
+                .collect();
+            next_out = f64::from_bits(st.next_out);
+            snap_idx = st.snap_idx;
+            governing = st.governing;
+            dt_range = [
+                f64::from_bits(st.dt_range[0]),
+                f64::from_bits(st.dt_range[1]),
+            ];
+            step_seconds = st.step_seconds;
+            observer.load_state(&st.observer);
+            if !quiet {
+                eprintln!(
+                    "  {name}: resumed from {} at t = {:.6} s, step {}",
+                    ckpt_path.display(),
+                    sim.time,
+                    sim.step
+                );
+            }
+        }
+        None => sample(&sim, &mut observer, &mut series),
+    }
+    let mut next_ckpt = checkpoint_every.map(|e| (sim.time / e).floor() * e + e);
+    let mut last_good: Option<(f64, Fluid)> = Some((sim.time, sim.fluid.clone()));
     let mut progress = Progress::new(&name, case.time.end, quiet);
     let n = sim.n_fluid() as f64;
     let mut divergence = None;
     let mut io_error = None;
-    let _ = write_snapshot(&dir.join("snapshot_t0.csv"), &sim.fluid);
+    if fresh {
+        let _ = std::fs::remove_file(&ckpt_path);
+    }
+    if fresh {
+        let _ = write_snapshot(&dir.join("snapshot_t0.csv"), &sim.fluid);
+    }
     while sim.time < case.time.end {
         let t0 = Instant::now();
         let r = sim.step();
@@ -248,6 +334,30 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
                 io_error = Some(e.to_string());
             }
             snap_idx += 1;
+        }
+        if let (Some(every), Some(at)) = (checkpoint_every, next_ckpt) {
+            if sim.time >= at && sim.time < case.time.end {
+                let state = RunnerState {
+                    rows: series
+                        .rows
+                        .iter()
+                        .map(|r| r.iter().map(|v| v.to_bits()).collect())
+                        .collect(),
+                    next_out: next_out.to_bits(),
+                    snap_idx,
+                    governing: governing.clone(),
+                    dt_range: [dt_range[0].to_bits(), dt_range[1].to_bits()],
+                    step_seconds,
+                    observer: observer.save_state(),
+                };
+                let extra = serde_json::to_vec(&state).unwrap_or_default();
+                if let Err(e) =
+                    write_atomic(&ckpt_path, &solver::checkpoint::to_bytes(&sim, &extra))
+                {
+                    io_error = Some(format!("{}: {e}", ckpt_path.display()));
+                }
+                next_ckpt = Some(at + every * ((sim.time - at) / every).floor().max(0.0) + every);
+            }
         }
     }
     progress.finish();

@@ -92,7 +92,7 @@ const STOKER_SOURCE: &str = "Stoker (1957) shallow-water wet-bed solution, compu
 const WET_BASIS: &str = "assumed, not from data: shallow-water theory omits the non-hydrostatic collapse; no experimental data set is available (reference-data/dam-break-wet/README.md)";
 
 /// One recorded depth profile.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 struct Profile1 {
     t: f64,
     x_from_gate: Vec<f64>,
@@ -210,6 +210,16 @@ impl Observer for WetDamBreak {
             ));
         }
         out
+    }
+
+    fn save_state(&self) -> serde_json::Value {
+        serde_json::to_value(&self.profiles).unwrap_or_default()
+    }
+
+    fn load_state(&mut self, state: &serde_json::Value) {
+        if let Ok(p) = serde_json::from_value(state.clone()) {
+            self.profiles = p;
+        }
     }
 
     fn extra(&self) -> serde_json::Value {

@@ -68,6 +68,12 @@ pub trait Observer {
     fn extra(&self) -> serde_json::Value {
         serde_json::Value::Null
     }
+    /// State to carry through a checkpoint (what `at_time`/`sample` accumulated).
+    fn save_state(&self) -> serde_json::Value {
+        serde_json::Value::Null
+    }
+    /// Restores what [`Observer::save_state`] returned.
+    fn load_state(&mut self, _state: &serde_json::Value) {}
 }
 
 /// A registered case.

@@ -467,6 +467,14 @@ impl Observer for Relaxation {
         ]
     }
 
+    fn save_state(&self) -> serde_json::Value {
+        serde_json::json!({ "corner_share_bits": self.corner_share.map(f64::to_bits) })
+    }
+
+    fn load_state(&mut self, state: &serde_json::Value) {
+        self.corner_share = state["corner_share_bits"].as_u64().map(f64::from_bits);
+    }
+
     fn snapshot_times(&self) -> Vec<f64> {
         if self.bubble {
             vec![0.05, 0.5, 1.0, 2.0]

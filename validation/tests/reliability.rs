@@ -1,0 +1,232 @@
+//! Reliability: kill and resume, refused checkpoints, thread-count reproducibility.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_validation"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("validation-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+const CASE: &str = "dam-break-dry-wendland-c2";
+
+fn read(p: &Path) -> Vec<u8> {
+    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// SIGKILL at a random moment, resume, and the final state and every probe are bitwise
+/// identical to an uninterrupted run (snapshots hold shortest round-trip numbers).
+#[test]
+fn a_killed_run_resumes_to_a_bitwise_identical_result() {
+    let (a, b) = (tmp("killed"), tmp("whole"));
+    let st = bin()
+        .args(["run", CASE, "--profile", "quick", "--quiet", "--out"])
+        .arg(&b)
+        .status()
+        .unwrap();
+    assert!(matches!(st.code(), Some(0 | 1)));
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .subsec_nanos();
+    let delay = 150 + (nanos % 700) as u64;
+    let mut child = bin()
+        .args([
+            "run",
+            CASE,
+            "--profile",
+            "quick",
+            "--quiet",
+            "--checkpoint-every",
+            "0.02",
+            "--out",
+        ])
+        .arg(&a)
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(delay));
+    child.kill().unwrap(); // SIGKILL on Unix
+    let _ = child.wait();
+    let had_checkpoint = a.join(CASE).join("checkpoint.bin").is_file();
+    println!("killed after {delay} ms; checkpoint present: {had_checkpoint}");
+    let st = bin()
+        .args([
+            "run",
+            CASE,
+            "--profile",
+            "quick",
+            "--quiet",
+            "--checkpoint-every",
+            "0.02",
+            "--resume",
+            "--out",
+        ])
+        .arg(&a)
+        .status()
+        .unwrap();
+    assert!(matches!(st.code(), Some(0 | 1)));
+    for f in ["snapshot_final.csv", "series.csv"] {
+        assert!(
+            read(&a.join(CASE).join(f)) == read(&b.join(CASE).join(f)),
+            "{f} differs after resume"
+        );
+    }
+    let ra: serde_json::Value =
+        serde_json::from_slice(&read(&a.join(CASE).join("result.json"))).unwrap();
+    let rb: serde_json::Value =
+        serde_json::from_slice(&read(&b.join(CASE).join("result.json"))).unwrap();
+    assert_eq!(ra["checks"], rb["checks"]);
+    assert_eq!(ra["steps"], rb["steps"]);
+    let _ = (std::fs::remove_dir_all(&a), std::fs::remove_dir_all(&b));
+}
+
+#[test]
+fn a_checkpoint_from_another_case_or_version_is_refused() {
+    let a = tmp("refuse");
+    let st = bin()
+        .args([
+            "run",
+            CASE,
+            "--profile",
+            "quick",
+            "--quiet",
+            "--checkpoint-every",
+            "0.05",
+            "--set",
+            "time.end=0.12",
+            "--out",
+        ])
+        .arg(&a)
+        .status()
+        .unwrap();
+    assert!(st.code().is_some());
+    let ck = read(&a.join(CASE).join("checkpoint.bin"));
+    // Same folder name, other settings: refused.
+    let o = bin()
+        .args([
+            "run",
+            CASE,
+            "--profile",
+            "quick",
+            "--quiet",
+            "--resume",
+            "--set",
+            "numerics.eta=1.4",
+            "--set",
+            "time.end=0.12",
+            "--out",
+        ])
+        .arg(&a)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("checkpoint belongs to another case or other settings"),
+        "{err}"
+    );
+    // Another format version: refused with both versions named.
+    let mut bad = ck.clone();
+    bad[8..12].copy_from_slice(&99u32.to_le_bytes());
+    std::fs::write(a.join(CASE).join("checkpoint.bin"), &bad).unwrap();
+    let o = bin()
+        .args([
+            "run",
+            CASE,
+            "--profile",
+            "quick",
+            "--quiet",
+            "--resume",
+            "--set",
+            "time.end=0.12",
+            "--out",
+        ])
+        .arg(&a)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("checkpoint format version 99, this solver reads version 1"),
+        "{err}"
+    );
+    // Not a checkpoint at all.
+    std::fs::write(a.join(CASE).join("checkpoint.bin"), b"garbage").unwrap();
+    let o = bin()
+        .args([
+            "run",
+            CASE,
+            "--profile",
+            "quick",
+            "--quiet",
+            "--resume",
+            "--set",
+            "time.end=0.12",
+            "--out",
+        ])
+        .arg(&a)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("not a checkpoint of this solver"), "{err}");
+    let _ = std::fs::remove_dir_all(&a);
+}
+
+/// Every quick case gives identical probes and final states with 1, 2 and 4 threads, and
+/// on a rerun.
+#[test]
+fn every_quick_case_is_identical_across_thread_counts_and_reruns() {
+    let runs: Vec<(String, PathBuf)> = [("1", "t1"), ("2", "t2"), ("4", "t4"), ("2", "t2-again")]
+        .iter()
+        .map(|(t, n)| {
+            let d = tmp(n);
+            let st = bin()
+                .args([
+                    "--threads",
+                    t,
+                    "all",
+                    "--profile",
+                    "quick",
+                    "--quiet",
+                    "--out",
+                ])
+                .arg(&d)
+                .status()
+                .unwrap();
+            assert!(matches!(st.code(), Some(0..=2)));
+            (t.to_string(), d)
+        })
+        .collect();
+    let names: Vec<&str> = validation::cases::registry()
+        .iter()
+        .map(|r| r.name)
+        .collect();
+    let mut compared = 0;
+    for name in &names {
+        for f in ["series.csv", "snapshot_final.csv", "snapshot_t0.csv"] {
+            let base = runs[0].1.join(name).join(f);
+            if !base.is_file() {
+                continue;
+            }
+            let reference = read(&base);
+            for (t, d) in &runs[1..] {
+                assert!(
+                    read(&d.join(name).join(f)) == reference,
+                    "{name}/{f} differs with {t} threads"
+                );
+            }
+            compared += 1;
+        }
+    }
+    assert!(
+        compared >= 2 * names.len(),
+        "only {compared} files compared"
+    );
+    for (_, d) in runs {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
