@@ -13,3 +13,4 @@ pub mod report;
 pub mod results;
 pub mod runner;
 pub mod stoker;
+pub mod vtk;

@@ -79,6 +79,10 @@ struct Common {
     /// No progress output.
     #[arg(long)]
     quiet: bool,
+    /// Also write ParaView files (OUT/CASE/vtk/particles_*.vtk and particles.pvd) at every
+    /// output time.
+    #[arg(long)]
+    vtk: bool,
 }
 
 #[derive(Args)]
@@ -152,6 +156,7 @@ fn job_for(name: &str, c: &Common) -> Result<Job<'static>, Box<CaseResult>> {
             observer,
             checkpoint_every: None,
             resume: false,
+            vtk: c.vtk,
         });
     }
     let path = Path::new(name);
@@ -171,6 +176,7 @@ fn job_for(name: &str, c: &Common) -> Result<Job<'static>, Box<CaseResult>> {
             observer: Box::new(Generic),
             checkpoint_every: None,
             resume: false,
+            vtk: c.vtk,
         });
     }
     let names: Vec<&str> = cases::registry().iter().map(|r| r.name).collect();

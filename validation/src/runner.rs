@@ -27,6 +27,8 @@ pub struct Job<'a> {
     pub checkpoint_every: Option<f64>,
     /// Continue from `checkpoint.bin` in the case folder if there is one.
     pub resume: bool,
+    /// Write ParaView files (`vtk/particles_*.vtk`, `particles.pvd`) at every output time.
+    pub vtk: bool,
 }
 
 /// Runner state carried in a checkpoint's extra blob.
@@ -39,6 +41,8 @@ struct RunnerState {
     dt_range: [u64; 2],
     step_seconds: f64,
     observer: serde_json::Value,
+    #[serde(default)]
+    vtk_index: Vec<(f64, String)>,
 }
 
 /// File name of a case's checkpoint.
@@ -186,6 +190,7 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
         mut observer,
         checkpoint_every,
         resume,
+        vtk,
     } = job;
     let dir = out.join(&name);
     if let Err(e) = std::fs::create_dir_all(&dir) {
@@ -250,6 +255,7 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
     let mut governing: BTreeMap<String, u64> = BTreeMap::new();
     let mut dt_range = [f64::INFINITY, 0.0f64];
     let mut step_seconds = 0.0;
+    let mut vtk_index: Vec<(f64, String)> = Vec::new();
     match state {
         Some(st) => {
             series.rows = st
@@ -265,6 +271,7 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
                 f64::from_bits(st.dt_range[1]),
             ];
             step_seconds = st.step_seconds;
+            vtk_index = st.vtk_index;
             observer.load_state(&st.observer);
             if !quiet {
                 eprintln!(
@@ -288,6 +295,18 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
     }
     if fresh {
         let _ = write_snapshot(&dir.join("snapshot_t0.csv"), &sim.fluid);
+    }
+    let write_vtk = |sim: &Simulation, index: &mut Vec<(f64, String)>| -> Option<String> {
+        if !vtk {
+            return None;
+        }
+        let k = index.len();
+        crate::vtk::write(&dir, sim, &name, k, index).err()
+    };
+    if fresh {
+        if let Some(e) = write_vtk(&sim, &mut vtk_index) {
+            io_error = Some(e);
+        }
     }
     while sim.time < case.time.end {
         let t0 = Instant::now();
@@ -326,6 +345,9 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
             }
             let pss = n * sim.step as f64 / step_seconds.max(1e-9);
             progress.update(sim.time, sim.step, pss);
+            if let Some(e) = write_vtk(&sim, &mut vtk_index) {
+                io_error = Some(e);
+            }
         }
         while snap_idx < snap_times.len() && sim.time >= snap_times[snap_idx] - 1e-12 {
             observer.at_time(snap_times[snap_idx], &sim);
@@ -349,6 +371,7 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
                     dt_range: [dt_range[0].to_bits(), dt_range[1].to_bits()],
                     step_seconds,
                     observer: observer.save_state(),
+                    vtk_index: vtk_index.clone(),
                 };
                 let extra = serde_json::to_vec(&state).unwrap_or_default();
                 if let Err(e) =

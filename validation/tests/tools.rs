@@ -1,0 +1,175 @@
+//! Fits the user's tools: ParaView files read back, sharded runs merge to one run.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_validation"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("validation-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+/// The VTK files read back with vtkio hold every particle with its fields, equal to the CSV
+/// snapshot of the same state, and the .pvd lists them with their times.
+#[test]
+fn vtk_snapshots_read_back() {
+    use vtkio::model::{Attribute, DataSet, IOBuffer, Piece};
+    let out = tmp("vtk");
+    let case = "laplace-drop-coarse";
+    let st = bin()
+        .args([
+            "run",
+            case,
+            "--profile",
+            "quick",
+            "--quiet",
+            "--vtk",
+            "--out",
+        ])
+        .arg(&out)
+        .status()
+        .unwrap();
+    assert!(st.code().is_some());
+    let dir = out.join(case);
+    let pvd = std::fs::read_to_string(dir.join("particles.pvd")).unwrap();
+    let files: Vec<&str> = pvd
+        .split("file=\"")
+        .skip(1)
+        .map(|s| s.split('"').next().unwrap())
+        .collect();
+    assert!(files.len() > 10, "{pvd}");
+    for f in &files {
+        assert!(dir.join(f).is_file(), "{f} listed but missing");
+    }
+    // The first file is the initial state: compare with snapshot_t0.csv.
+    let vtk = vtkio::Vtk::import(dir.join(files[0])).expect("vtkio reads the file");
+    let DataSet::PolyData { pieces, .. } = vtk.data else {
+        panic!("not PolyData")
+    };
+    let Piece::Inline(piece) = &pieces[0] else {
+        panic!("not inline")
+    };
+    let IOBuffer::F64(points) = &piece.points else {
+        panic!("points not f64")
+    };
+    let names: Vec<String> = piece
+        .data
+        .point
+        .iter()
+        .map(|a| match a {
+            Attribute::DataArray(d) => d.name.clone(),
+            Attribute::Field { name, .. } => name.clone(),
+        })
+        .collect();
+    for want in [
+        "id",
+        "phase",
+        "velocity",
+        "pressure",
+        "density",
+        "h",
+        "interface",
+        "kappa",
+        "normal",
+        "f_s",
+    ] {
+        assert!(names.iter().any(|n| n == want), "no `{want}` in {names:?}");
+    }
+    let mut rdr = csv::Reader::from_path(dir.join("snapshot_t0.csv")).unwrap();
+    let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.unwrap()).collect();
+    assert_eq!(points.len(), 3 * rows.len());
+    let ids = piece.data.point.iter().find_map(|a| match a {
+        Attribute::DataArray(d) if d.name == "id" => Some(d.data.clone()),
+        _ => None,
+    });
+    let Some(IOBuffer::I32(ids)) = ids else {
+        panic!("ids not i32")
+    };
+    for (k, id) in ids.iter().enumerate() {
+        let row = &rows[*id as usize];
+        assert_eq!(
+            row[3].parse::<f64>().unwrap(),
+            points[3 * k],
+            "x of particle {id}"
+        );
+        assert_eq!(
+            row[4].parse::<f64>().unwrap(),
+            points[3 * k + 1],
+            "y of particle {id}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// Two shards of the quick profile merged by `report` equal one unsharded run.
+#[test]
+fn merged_shards_equal_one_unsharded_run() {
+    let (a, b) = (tmp("shards"), tmp("unsharded"));
+    for shard in ["1/2", "2/2"] {
+        let st = bin()
+            .args([
+                "all",
+                "--profile",
+                "quick",
+                "--quiet",
+                "--shard",
+                shard,
+                "--out",
+            ])
+            .arg(&a)
+            .status()
+            .unwrap();
+        assert!(matches!(st.code(), Some(0..=2)));
+    }
+    assert!(bin()
+        .args(["report", "--out"])
+        .arg(&a)
+        .status()
+        .unwrap()
+        .success());
+    let st = bin()
+        .args(["all", "--profile", "quick", "--quiet", "--out"])
+        .arg(&b)
+        .status()
+        .unwrap();
+    assert!(matches!(st.code(), Some(0..=2)));
+    let load = |d: &PathBuf| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap()
+    };
+    let (sa, sb) = (load(&a), load(&b));
+    let (ca, cb) = (
+        sa["cases"].as_array().unwrap(),
+        sb["cases"].as_array().unwrap(),
+    );
+    assert_eq!(ca.len(), cb.len());
+    for (x, y) in ca.iter().zip(cb) {
+        for key in [
+            "case",
+            "status",
+            "particles",
+            "steps",
+            "sim_time",
+            "checks",
+            "divergence",
+            "dx",
+        ] {
+            assert_eq!(x[key], y[key], "{}: `{key}` differs", x["case"]);
+        }
+        let name = x["case"].as_str().unwrap();
+        let (fa, fb) = (
+            a.join(name).join("series.csv"),
+            b.join(name).join("series.csv"),
+        );
+        if fb.is_file() {
+            assert!(
+                std::fs::read(fa).unwrap() == std::fs::read(fb).unwrap(),
+                "{name}: series differs"
+            );
+        }
+    }
+    let _ = (std::fs::remove_dir_all(&a), std::fs::remove_dir_all(&b));
+}
