@@ -387,7 +387,10 @@ mod tests {
 
     #[test]
     fn first_moment_is_one_except_for_zhang2022() {
-        for kind in KernelKind::ALL.into_iter().filter(|k| *k != KernelKind::Zhang2022) {
+        for kind in KernelKind::ALL
+            .into_iter()
+            .filter(|k| *k != KernelKind::Zhang2022)
+        {
             assert!(
                 (first_moment(kind, 0.7) - 1.0).abs() < 1e-6,
                 "{}",

@@ -392,6 +392,9 @@ impl Simulation {
         if let StepControl::Adaptive { min_dt, .. } = &self.case.time.step {
             // NaN counts as collapsed too.
             if l.dt.is_nan() || l.dt < *min_dt {
+                // A broken state (negative density, NaN) makes the limits meaningless: name
+                // that first.
+                self.check_health()?;
                 // The particle that sets the acoustic limit is the likeliest culprit.
                 let i = self.worst_acoustic_particle();
                 return Err(Diverged {
@@ -803,8 +806,9 @@ impl Simulation {
                     return Some((i, DivergenceReason::NotFinite { field: "density" }));
                 }
                 let r0 = phases[f.phase[i] as usize].eos.rho0;
-                let (rmin, rmax) = (r0 * (1.0 - band), r0 * (1.0 + band));
-                if r < rmin || r > rmax {
+                // A density at or below zero is never healthy, whatever the band.
+                let (rmin, rmax) = ((r0 * (1.0 - band)).max(0.0), r0 * (1.0 + band));
+                if r <= 0.0 || r < rmin || r > rmax {
                     return Some((
                         i,
                         DivergenceReason::DensityOutOfBand {

@@ -290,3 +290,17 @@ fn a_run_that_blows_up_names_step_time_particle_and_reason() {
     assert!(err.step >= 1 && err.time > 0.0);
     assert!((err.particle as usize) < sim.n_fluid());
 }
+
+#[test]
+fn a_negative_density_is_a_divergence_even_with_a_wide_band() {
+    let mut case = tank("wendland_c2", 1.3, 0.02, 1.0);
+    case.health.density_band = 5.0;
+    let mut sim = Simulation::new(&case).unwrap();
+    sim.fluid.rho[7] = -1.0;
+    sim.fluid.rho_prev[7] = -1.0;
+    let err = sim.step().unwrap_err();
+    assert!(
+        matches!(err.reason, solver::error::DivergenceReason::DensityOutOfBand { min, .. } if min == 0.0),
+        "{err}"
+    );
+}
