@@ -2,7 +2,7 @@
 //! band, dam-break profiles against Stoker, particle snapshots, the parameters used.
 
 use crate::plots::{self, Chart, Colour, Series, Style};
-use crate::report::{checks_table, esc, num, status_name, CSS};
+use crate::report::{checks_table, esc, num, outcome_html, status_name, CSS};
 use crate::results::{write_atomic, CaseResult, ToleranceKind};
 use std::fmt::Write;
 use std::path::Path;
@@ -274,20 +274,7 @@ pub fn write_case_page(dir: &Path, r: &CaseResult) -> std::io::Result<()> {
         r.dt_range[1],
         esc(&gov.join(", "))
     );
-    if let Some(d) = &r.divergence {
-        let _ = writeln!(
-            h,
-            "<p class=\"diverged\">Diverged at step {}, t = {:.6} s, particle {}: {}. Last good snapshot: {}.</p>",
-            d.step,
-            d.time,
-            d.particle,
-            esc(&d.reason),
-            esc(d.last_good_snapshot.as_deref().unwrap_or("none"))
-        );
-    }
-    if let Some(e) = &r.error {
-        let _ = writeln!(h, "<p class=\"error\">{}</p>", esc(e));
-    }
+    h.push_str(&outcome_html(r));
     if !r.checks.is_empty() {
         h.push_str("<h2>Checks</h2>\n");
         h.push_str(&checks_table(r));

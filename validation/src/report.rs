@@ -87,6 +87,26 @@ pub fn write(dir: &Path, results: &[CaseResult]) -> std::io::Result<()> {
     write_atomic(&dir.join("index.html"), html(&summary).as_bytes())
 }
 
+/// The divergence or error of a case, as HTML paragraphs (empty when it ran through).
+pub fn outcome_html(c: &CaseResult) -> String {
+    let mut h = String::new();
+    if let Some(d) = &c.divergence {
+        let _ = writeln!(
+            h,
+            "<p class=\"diverged\">Diverged at step {}, t = {:.6} s, particle {}: {}. Last good snapshot: {}.</p>",
+            d.step,
+            d.time,
+            d.particle,
+            esc(&d.reason),
+            esc(d.last_good_snapshot.as_deref().unwrap_or("none"))
+        );
+    }
+    if let Some(e) = &c.error {
+        let _ = writeln!(h, "<p class=\"error\">{}</p>", esc(e));
+    }
+    h
+}
+
 /// The checks of a case as an HTML table.
 pub fn checks_table(c: &CaseResult) -> String {
     let mut h = String::new();
@@ -169,20 +189,7 @@ fn html(s: &Summary) -> String {
             esc(&c.case),
             status_name(c.status)
         );
-        if let Some(d) = &c.divergence {
-            let _ = writeln!(
-                h,
-                "<p class=\"diverged\">Diverged at step {}, t = {:.6} s, particle {}: {}. Last good snapshot: {}.</p>",
-                d.step,
-                d.time,
-                d.particle,
-                esc(&d.reason),
-                esc(d.last_good_snapshot.as_deref().unwrap_or("none"))
-            );
-        }
-        if let Some(e) = &c.error {
-            let _ = writeln!(h, "<p class=\"error\">{}</p>", esc(e));
-        }
+        h.push_str(&outcome_html(c));
         if c.checks.is_empty() {
             continue;
         }

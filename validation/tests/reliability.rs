@@ -85,6 +85,26 @@ fn a_killed_run_resumes_to_a_bitwise_identical_result() {
     let _ = (std::fs::remove_dir_all(&a), std::fs::remove_dir_all(&b));
 }
 
+/// Resumes the short quick run in `out`; returns what it printed on stderr.
+fn resume_short(out: &Path) -> String {
+    let o = bin()
+        .args([
+            "run",
+            CASE,
+            "--profile",
+            "quick",
+            "--quiet",
+            "--resume",
+            "--set",
+            "time.end=0.12",
+            "--out",
+        ])
+        .arg(out)
+        .output()
+        .unwrap();
+    String::from_utf8_lossy(&o.stderr).to_string()
+}
+
 #[test]
 fn a_checkpoint_from_another_case_or_version_is_refused() {
     let a = tmp("refuse");
@@ -134,44 +154,14 @@ fn a_checkpoint_from_another_case_or_version_is_refused() {
     let mut bad = ck.clone();
     bad[8..12].copy_from_slice(&99u32.to_le_bytes());
     std::fs::write(a.join(CASE).join("checkpoint.bin"), &bad).unwrap();
-    let o = bin()
-        .args([
-            "run",
-            CASE,
-            "--profile",
-            "quick",
-            "--quiet",
-            "--resume",
-            "--set",
-            "time.end=0.12",
-            "--out",
-        ])
-        .arg(&a)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
+    let err = resume_short(&a);
     assert!(
         err.contains("checkpoint format version 99, this solver reads version 1"),
         "{err}"
     );
     // Not a checkpoint at all.
     std::fs::write(a.join(CASE).join("checkpoint.bin"), b"garbage").unwrap();
-    let o = bin()
-        .args([
-            "run",
-            CASE,
-            "--profile",
-            "quick",
-            "--quiet",
-            "--resume",
-            "--set",
-            "time.end=0.12",
-            "--out",
-        ])
-        .arg(&a)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
+    let err = resume_short(&a);
     assert!(err.contains("not a checkpoint of this solver"), "{err}");
     let _ = std::fs::remove_dir_all(&a);
 }
