@@ -282,6 +282,18 @@ pub enum Viscosity {
     Morris1997,
 }
 
+/// Pressure term of the momentum equation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum PressureForm {
+    /// Zhang et al. 2022 Eq. 4: −Σ m_j (p_i/ρ_i² + p_j/ρ_j²) ∇W.
+    #[default]
+    Zhang2022,
+    /// Hu & Adams 2006 (J. Comput. Phys. 213:844), for large density ratios:
+    /// −(1/m_i) Σ (V_i² + V_j²) p̃_ij ∇W with p̃_ij = (ρ_j p_i + ρ_i p_j)/(ρ_i + ρ_j).
+    HuAdams2006,
+}
+
 /// Time integrator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -322,6 +334,9 @@ pub struct Numerics {
     /// phase only; 0 switches it off.
     #[serde(default)]
     pub density_diffusion: f64,
+    /// Pressure term of the momentum equation.
+    #[serde(default)]
+    pub pressure_form: PressureForm,
     /// Time integrator.
     #[serde(default)]
     pub integrator: Integrator,

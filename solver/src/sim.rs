@@ -30,7 +30,7 @@
 //! Every per-particle sum is a gather over a neighbour list in a fixed order, and neighbour
 //! lists are built in fixed chunks, so results are bitwise identical for any thread count.
 
-use crate::case::{Case, Integrator, SmoothingLength, StepControl, Viscosity};
+use crate::case::{Case, Integrator, PressureForm, SmoothingLength, StepControl, Viscosity};
 use crate::eos::Tait;
 use crate::error::{CaseError, Diverged, DivergenceReason};
 use crate::kernel::{Kernel, KernelKind};
@@ -656,6 +656,7 @@ impl Simulation {
         let visc = self.case.numerics.viscosity;
         let alpha = self.case.numerics.artificial_viscosity;
         let delta = self.case.numerics.density_diffusion;
+        let form = self.case.numerics.pressure_form;
         let g = self.gravity;
         let buoy = self.buoyancy;
         let st_accel: Option<&[V2]> = self
@@ -689,6 +690,7 @@ impl Simulation {
                 let pc = &phases[phi as usize];
                 let mui = pc.mu;
                 let pri = p[i] / (rhoi * rhoi);
+                let mi = mass[i];
                 let ci = cs[i];
                 let si = strain[i];
                 let ti = [
@@ -711,8 +713,17 @@ impl Simulation {
                     let vij = vi - vel[j];
                     let (rhoj, mj) = (rho[j], mass[j]);
                     di += mj / rhoj * vij.dot(&gw);
-                    let prj = p[j] / (rhoj * rhoj);
-                    ai -= mj * (pri + prj) * gw;
+                    match form {
+                        PressureForm::Zhang2022 => {
+                            let prj = p[j] / (rhoj * rhoj);
+                            ai -= mj * (pri + prj) * gw;
+                        }
+                        PressureForm::HuAdams2006 => {
+                            let (vi, vj) = (mi / rhoi, mj / rhoj);
+                            let pij = (rhoj * p[i] + rhoi * p[j]) / (rhoi + rhoj);
+                            ai -= (vi * vi + vj * vj) * pij / mi * gw;
+                        }
+                    }
                     let phj = phase[j];
                     match visc {
                         Viscosity::Zhang2022 => {
@@ -756,7 +767,16 @@ impl Simulation {
                     let vw = walls.volume[w];
                     let mw = rhow * vw;
                     di += vw * (vi - walls.vel[w]).dot(&gw);
-                    ai -= mw * (pri + walls.p[w] / (rhow * rhow)) * gw;
+                    match form {
+                        PressureForm::Zhang2022 => {
+                            ai -= mw * (pri + walls.p[w] / (rhow * rhow)) * gw;
+                        }
+                        PressureForm::HuAdams2006 => {
+                            let vi = mi / rhoi;
+                            let pij = (rhow * p[i] + rhoi * walls.p[w]) / (rhoi + rhow);
+                            ai -= (vi * vi + vw * vw) * pij / mi * gw;
+                        }
+                    }
                     if walls.no_slip[w] && mui > 0.0 {
                         let k = 2.0 * mui / (rhoi * rhow) * (r2 * fw) / (r2 + 0.01 * hi * hi);
                         ai += mw * k * (vi - walls.ghost_vel[w]);

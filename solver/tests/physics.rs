@@ -171,8 +171,13 @@ fn total_momentum_is_conserved_to_round_off() {
     use rand::{Rng, SeedableRng};
     for kernel in KernelKind::ALL {
         for visc in ["zhang2022", "morris1997"] {
-            for integrator in ["verlet", "symplectic"] {
+            for (integrator, form) in [
+                ("verlet", solver::case::PressureForm::Zhang2022),
+                ("symplectic", solver::case::PressureForm::Zhang2022),
+                ("verlet", solver::case::PressureForm::HuAdams2006),
+            ] {
                 let mut case = free_block(kernel.name(), visc);
+                case.numerics.pressure_form = form;
                 case.numerics.integrator = match integrator {
                     "verlet" => solver::case::Integrator::Verlet,
                     _ => solver::case::Integrator::Symplectic,
@@ -196,7 +201,7 @@ fn total_momentum_is_conserved_to_round_off() {
                 }
                 let dp = (sim.fluid.momentum() - p0).norm();
                 println!(
-                    "{} / {visc} / {integrator}: |ΔP| / Σ m|v| = {:.2e}",
+                    "{} / {visc} / {integrator} / {form:?}: |ΔP| / Σ m|v| = {:.2e}",
                     kernel.name(),
                     dp / scale
                 );
