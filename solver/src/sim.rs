@@ -477,9 +477,8 @@ impl Simulation {
             return;
         }
         if self.wall_grid.reshape(self.grid_lo, self.grid_hi, cell) || self.wall_sorted.is_empty() {
-            let mut keys = Vec::new();
             self.wall_grid
-                .sort(&self.walls.pos, &mut keys, &mut self.wall_sorted);
+                .sort(&self.walls.pos, &mut self.keys, &mut self.wall_sorted);
         }
         let (grid, wall_grid) = (&self.grid, &self.wall_grid);
         let (fpos, fh) = (&self.fluid.pos, &self.fluid.h);

@@ -176,6 +176,7 @@ pub struct Scratch {
     /// Indices of the interface particles, then sorted by the fit grid.
     members: Vec<u32>,
     member_pos: Vec<V2>,
+    sorted: Vec<u32>,
     keys: Vec<u32>,
     perm: Vec<u32>,
     grid: CellGrid,
@@ -280,11 +281,11 @@ pub fn compute<K: Kernel>(
     scratch
         .grid
         .sort(&scratch.member_pos, &mut scratch.keys, &mut scratch.perm);
-    let sorted: Vec<u32> = scratch
-        .perm
-        .iter()
-        .map(|&k| scratch.members[k as usize])
-        .collect();
+    scratch.sorted.clear();
+    scratch
+        .sorted
+        .extend(scratch.perm.iter().map(|&k| scratch.members[k as usize]));
+    let sorted = &scratch.sorted;
     let grid = &scratch.grid;
     // Pass B: local curve, curvature, normal, band thickness, force.
     let flags = &state.flag;
@@ -307,39 +308,43 @@ pub fn compute<K: Kernel>(
             let (xi, hi, phi) = (pos[i], h[i], phase[i]);
             let rfit = fit_r * hi;
             let hw = 0.5 * rfit; // bump(r, hw) vanishes at r = rfit
-                                 // Same-phase interface particles within the fit radius, i excluded.
-            let mut pts: Vec<(usize, V2)> = Vec::with_capacity(32);
-            grid.for_each_candidate_range(xi, |range| {
-                for k in range {
-                    let j = sorted[k] as usize;
-                    if j != i && phase[j] == phi {
-                        let d = pos[j] - xi;
-                        if d.norm_squared() < rfit * rfit {
-                            pts.push((j, d));
+                                 // Same-phase interface particles within the fit radius, i excluded, visited
+                                 // without collecting them (a step allocates nothing).
+            let visit = |f: &mut dyn FnMut(usize, V2)| {
+                grid.for_each_candidate_range(xi, |range| {
+                    for k in range {
+                        let j = sorted[k] as usize;
+                        if j != i && phase[j] == phi {
+                            let d = pos[j] - xi;
+                            if d.norm_squared() < rfit * rfit {
+                                f(j, d);
+                            }
                         }
                     }
-                }
-            });
-            if pts.len() + 1 < prm.min_fit_points {
-                *kappa = f64::NAN;
-                return;
-            }
+                });
+            };
+            let mut count = 1usize;
             // Principal direction of the points around i (i included), weighted.
             let (mut sw, mut c) = (1.0, V2::zeros());
-            for (_, d) in &pts {
+            visit(&mut |_, d| {
                 let w = bump(d.norm(), hw);
                 sw += w;
                 c += w * d;
+                count += 1;
+            });
+            if count < prm.min_fit_points {
+                *kappa = f64::NAN;
+                return;
             }
             let c = c / sw;
             let (mut cxx, mut cxy, mut cyy) = (c.x * c.x, c.x * c.y, c.y * c.y);
-            for (_, d) in &pts {
+            visit(&mut |_, d| {
                 let w = bump(d.norm(), hw);
                 let e = d - c;
                 cxx += w * e.x * e.x;
                 cxy += w * e.x * e.y;
                 cyy += w * e.y * e.y;
-            }
+            });
             let theta = 0.5 * (2.0 * cxy).atan2(cxx - cyy);
             let t = V2::new(theta.cos(), theta.sin());
             let n0 = V2::new(-t.y, t.x);
@@ -367,13 +372,13 @@ pub fn compute<K: Kernel>(
                 }
             };
             let mut ell = mass[i] / rho[i] * wl(0.0);
-            for (j, d) in &pts {
+            visit(&mut |j, d| {
                 let (s, y) = (d.dot(&t), d.dot(&n0));
                 add(s, y, bump(d.norm(), hw));
                 if y.abs() < big_l {
-                    ell += mass[*j] / rho[*j] * wl(s);
+                    ell += mass[j] / rho[j] * wl(s);
                 }
-            }
+            });
             let ell = ell / (16.0 * big_l / 15.0);
             let Some(a) = solve3(m, b, hi) else {
                 *kappa = f64::NAN;
@@ -397,7 +402,7 @@ pub fn compute<K: Kernel>(
             };
         });
     if prm.smooth_curvature {
-        smooth_curvature(prm, fluid, grid, &sorted, state, &mut scratch.force);
+        smooth_curvature(prm, fluid, grid, sorted, state, &mut scratch.force);
     }
     for (f, k) in state.flag.iter_mut().zip(&state.kappa) {
         if k.is_nan() {

@@ -1,0 +1,77 @@
+//! After the first steps, a step allocates nothing: every buffer is kept and reused.
+//! (`allocation-counter` counts per thread, so the step runs on a one-thread pool that
+//! includes the measuring thread.)
+
+use solver::case::Case;
+use solver::sim::Simulation;
+
+fn count_step_allocations(pool: &rayon::ThreadPool, text: &str, sets: &[(&str, &str)]) -> u64 {
+    let o: Vec<(String, String)> = sets
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    let case = Case::from_toml_str(text, "case.toml", &o).unwrap();
+    pool.install(|| {
+        let mut sim = Simulation::new(&case).unwrap();
+        for _ in 0..20 {
+            sim.step().unwrap();
+        }
+        let info = allocation_counter::measure(|| {
+            for _ in 0..20 {
+                sim.step().unwrap();
+            }
+        });
+        info.count_total
+    })
+}
+
+#[test]
+fn a_step_allocates_nothing() {
+    let wet = include_str!("../../validation/cases/dam-break-wet.toml");
+    let drop = include_str!("../../validation/cases/laplace-drop.toml");
+    // The test thread is the pool's only worker, so the counter sees all the work.
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .use_current_thread()
+        .build()
+        .unwrap();
+    // The counter does see allocations made inside rayon's parallel iterators here.
+    let seen = pool.install(|| {
+        use rayon::prelude::*;
+        allocation_counter::measure(|| {
+            let v: Vec<Vec<usize>> = (0..1000).into_par_iter().map(|i| vec![i]).collect();
+            std::hint::black_box(v);
+        })
+        .count_total
+    });
+    assert!(seen >= 1000, "the counter saw only {seen} allocations");
+    let n = count_step_allocations(
+        &pool,
+        wet,
+        &[
+            ("numerics.kernel", "wendland_c2"),
+            ("numerics.dx", "0.01"),
+            ("domain.max[0]", "1.5"),
+            ("blocks[1].shape.max[0]", "1.5"),
+        ],
+    );
+    assert_eq!(
+        n, 0,
+        "dam break (walls, Eq. 5 viscosity, δ-SPH): {n} allocations in 20 steps"
+    );
+    let n = count_step_allocations(&pool, drop, &[("numerics.dx", "0.04")]);
+    assert_eq!(
+        n, 0,
+        "Laplace drop (two phases, surface tension, walls): {n} allocations in 20 steps"
+    );
+    let n = count_step_allocations(
+        &pool,
+        drop,
+        &[
+            ("numerics.dx", "0.04"),
+            ("numerics.smoothing_length", "variable"),
+            ("numerics.integrator", "symplectic"),
+        ],
+    );
+    assert_eq!(n, 0, "variable h, symplectic: {n} allocations in 20 steps");
+}
