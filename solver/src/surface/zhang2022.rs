@@ -64,9 +64,10 @@ pub enum Magnitude {
 
 /// How the force is distributed.
 ///
-/// Decided by the static Laplace drop (R/Δx = 12.5, `laplace-drop-medium`): with `none` the
-/// curvature noise of single particles tore the interface apart (circularity 0.03 at
-/// t = 1.8 s, speeds of 2 m/s); with `kernel` the drop held with Δp within 1.5 % of σ/R.
+/// Decided by the static Laplace drop (R/Δx = 12.5, `laplace-drop-medium`, measured before
+/// curvature smoothing was added): with `none` the curvature noise of single particles tore
+/// the interface apart (speeds of 2 m/s at t = 1.8 s); with `kernel` the drop held with Δp
+/// within 1.5 % of σ/R.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Spreading {
