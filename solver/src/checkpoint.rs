@@ -2,10 +2,11 @@
 //! bitwise identically to an uninterrupted one.
 //!
 //! Format (little endian): magic `ZSPHCKPT`, format version (u32), the case's TOML text (a
-//! checkpoint is refused for any other case), time, step, last Δt, then every fluid column.
-//! Derived quantities (neighbour lists, wall pressures, surface state, sound speed) are not
-//! stored: resuming recomputes them from the stored state exactly as the step that wrote the
-//! checkpoint did (the cell sort of an already sorted store is the identity).
+//! checkpoint is refused for any other case), time, step, last Δt, then the state columns
+//! (id, phase, block, x, v, v_prev, ρ, m, h, ρ_prev). Derived quantities (pressure, rates,
+//! strain rate, neighbour lists, wall pressures, surface state, sound speed) are not stored:
+//! resuming recomputes them from the state exactly as the step that wrote the checkpoint did
+//! (the cell sort of an already sorted store is the identity).
 //! Runner state (probe series, observers) travels in an opaque `extra` blob.
 
 use crate::case::Case;
@@ -106,15 +107,12 @@ pub fn to_bytes(sim: &Simulation, extra: &[u8]) -> Vec<u8> {
     w.f64s(f.id.iter().map(|&v| v as f64));
     w.f64s(f.phase.iter().map(|&v| v as f64));
     w.f64s(f.block.iter().map(|&v| v as f64));
-    for col in [&f.pos, &f.vel, &f.acc, &f.vel_prev] {
+    for col in [&f.pos, &f.vel, &f.vel_prev] {
         w.f64s(col.iter().map(|v| v.x));
         w.f64s(col.iter().map(|v| v.y));
     }
-    for col in [&f.rho, &f.mass, &f.p, &f.h, &f.drho, &f.rho_prev] {
+    for col in [&f.rho, &f.mass, &f.h, &f.rho_prev] {
         w.f64s(col.iter().cloned());
-    }
-    for k in 0..3 {
-        w.f64s(f.strain.iter().map(|s| s[k]));
     }
     w.bytes(extra);
     w.0
@@ -166,16 +164,16 @@ pub fn from_bytes(
     };
     f.pos = v2(&mut r)?;
     f.vel = v2(&mut r)?;
-    f.acc = v2(&mut r)?;
     f.vel_prev = v2(&mut r)?;
     f.rho = col(&mut r)?;
     f.mass = col(&mut r)?;
-    f.p = col(&mut r)?;
     f.h = col(&mut r)?;
-    f.drho = col(&mut r)?;
     f.rho_prev = col(&mut r)?;
-    let (s0, s1, s2) = (col(&mut r)?, col(&mut r)?, col(&mut r)?);
-    f.strain = (0..n).map(|i| [s0[i], s1[i], s2[i]]).collect();
+    // Derived columns, filled by `refresh_after_restore` below.
+    f.p = vec![0.0; n];
+    f.drho = vec![0.0; n];
+    f.acc = vec![V2::zeros(); n];
+    f.strain = vec![[0.0; 3]; n];
     let extra = r.bytes().ok_or_else(corrupt)?.to_vec();
     sim.fluid = f;
     sim.time = time;

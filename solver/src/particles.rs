@@ -13,7 +13,8 @@ pub type V2 = Vector2<f64>;
 pub type Sym2 = [f64; 3];
 
 /// Fluid particles of every phase. Columns are kept in cell order: [`Fluid::permute`]
-/// reorders all of them together, and `id` keeps each particle's identity.
+/// reorders the state columns together (the derived ones are recomputed after it), and `id`
+/// keeps each particle's identity.
 #[derive(Debug, Clone, Default)]
 pub struct Fluid {
     /// Stable identity: index in the initial set-up.
@@ -59,20 +60,20 @@ impl Fluid {
         self.pos.is_empty()
     }
 
-    /// Reorders every column so that new index k holds old index `perm[k]`.
+    /// Reorders the state columns so that new index k holds old index `perm[k]`.
+    ///
+    /// The derived columns `p`, `acc`, `drho` and `strain` are not moved: the sort happens at
+    /// the start of every evaluation, and each of them is recomputed for every particle
+    /// after it (EOS, strain rate, forces), so their old order is never read.
     pub fn permute(&mut self, perm: &[u32], scratch: &mut PermuteScratch) {
         permute_col(&mut self.id, perm, &mut scratch.u32s);
         permute_col(&mut self.phase, perm, &mut scratch.u8s);
         permute_col(&mut self.block, perm, &mut scratch.u16s);
         permute_col(&mut self.pos, perm, &mut scratch.v2s);
         permute_col(&mut self.vel, perm, &mut scratch.v2s);
-        permute_col(&mut self.acc, perm, &mut scratch.v2s);
         permute_col(&mut self.rho, perm, &mut scratch.f64s);
         permute_col(&mut self.mass, perm, &mut scratch.f64s);
-        permute_col(&mut self.p, perm, &mut scratch.f64s);
         permute_col(&mut self.h, perm, &mut scratch.f64s);
-        permute_col(&mut self.drho, perm, &mut scratch.f64s);
-        permute_col(&mut self.strain, perm, &mut scratch.sym2s);
         permute_col(&mut self.vel_prev, perm, &mut scratch.v2s);
         permute_col(&mut self.rho_prev, perm, &mut scratch.f64s);
     }
@@ -103,7 +104,6 @@ pub struct PermuteScratch {
     u16s: Vec<u16>,
     v2s: Vec<V2>,
     f64s: Vec<f64>,
-    sym2s: Vec<Sym2>,
 }
 
 fn permute_col<T: Copy + Send + Sync>(col: &mut Vec<T>, perm: &[u32], tmp: &mut Vec<T>) {
@@ -135,8 +135,6 @@ pub struct Walls {
     pub p: Vec<f64>,
     /// Ghost velocity for the viscous terms, m/s (Adami et al. 2012 Eq. 23).
     pub ghost_vel: Vec<V2>,
-    /// Whether any fluid particle is within reach this step.
-    pub active: Vec<bool>,
     /// Wall density per phase from the phase's inverse EOS at p: `rho[phase * n + w]`.
     pub rho: Vec<f64>,
 }
@@ -150,22 +148,5 @@ impl Walls {
     /// Whether there are no walls.
     pub fn is_empty(&self) -> bool {
         self.pos.is_empty()
-    }
-
-    /// Reorders every column (new index k holds old `perm[k]`).
-    pub fn permute(&mut self, perm: &[u32]) {
-        fn p<T: Copy>(c: &mut [T], perm: &[u32]) {
-            let old = c.to_vec();
-            for (dst, &k) in c.iter_mut().zip(perm) {
-                *dst = old[k as usize];
-            }
-        }
-        p(&mut self.pos, perm);
-        p(&mut self.volume, perm);
-        p(&mut self.vel, perm);
-        p(&mut self.no_slip, perm);
-        p(&mut self.p, perm);
-        p(&mut self.ghost_vel, perm);
-        p(&mut self.active, perm);
     }
 }

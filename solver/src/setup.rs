@@ -165,7 +165,6 @@ fn build_walls(case: &Case) -> Walls {
             w.no_slip.push(sides.iter().all(|&s| no_slip_side(s)));
             w.p.push(0.0);
             w.ghost_vel.push(V2::zeros());
-            w.active.push(false);
         }
     }
     w

@@ -167,18 +167,12 @@ impl Simulation {
         Ok(sim)
     }
 
-    /// Recomputes the derived state (neighbours, walls, surface, sound speed) after the
-    /// columns were restored from a checkpoint, keeping the stored rates a and dρ/dt, which
-    /// the next step uses and which this recomputation reproduces bit for bit anyway.
+    /// Recomputes everything derived (neighbours, pressure, walls, surface, strain rate, the
+    /// rates a and dρ/dt) after the state columns were restored from a checkpoint. The store
+    /// was saved in cell order, so the sort keeps it, and the rates come out bit for bit as
+    /// the step that wrote the checkpoint left them (the kill/resume test checks this).
     pub fn refresh_after_restore(&mut self) {
-        let (acc, drho) = (self.fluid.acc.clone(), self.fluid.drho.clone());
-        let ids = self.fluid.id.clone();
         self.compute_derivatives();
-        // The store was saved in cell order, so the sort kept the order.
-        if self.fluid.id == ids {
-            self.fluid.acc = acc;
-            self.fluid.drho = drho;
-        }
     }
 
     /// Number of fluid particles.
@@ -537,16 +531,14 @@ impl Simulation {
             vel,
             p,
             ghost_vel,
-            active,
             rho,
             ..
         } = &mut self.walls;
         p.par_iter_mut()
             .zip(ghost_vel.par_iter_mut())
-            .zip(active.par_iter_mut())
             .enumerate()
             .with_min_len(256)
-            .for_each(|(w, ((pw, gv), act))| {
+            .for_each(|(w, (pw, gv))| {
                 let xw = pos[w];
                 let (mut sw, mut sp, mut srho_r) = (0.0, 0.0, V2::zeros());
                 let mut sv = V2::zeros();
@@ -565,11 +557,10 @@ impl Simulation {
                         *pw = pw.max(0.0);
                     }
                     *gv = 2.0 * vel[w] - sv / sw;
-                    *act = true;
                 } else {
+                    // No fluid within reach: the wall particle is seen by no one this step.
                     *pw = 0.0;
                     *gv = vel[w];
-                    *act = false;
                 }
             });
         // Density of each wall particle as seen by each phase (inverse EOS at p_w).
