@@ -404,6 +404,39 @@ mod tests {
         );
     }
 
+    /// The discrete first moment −Σ_j V x_j ∂W/∂x on a square lattice (spacing 1, h = η),
+    /// the factor by which an SPH pressure gradient is off on a perfect lattice. These are
+    /// the values `docs/model.md` quotes.
+    fn lattice_moment(kind: KernelKind, eta: f64) -> f64 {
+        let mut m = 0.0;
+        for i in -6i32..=6 {
+            for j in -6i32..=6 {
+                if i == 0 && j == 0 {
+                    continue;
+                }
+                let r = ((i * i + j * j) as f64).sqrt();
+                m -= (i * i) as f64 * kind.grad_factor(r, eta);
+            }
+        }
+        m
+    }
+
+    #[test]
+    fn lattice_first_moments_quoted_in_the_docs() {
+        for (kind, eta, quoted) in [
+            (KernelKind::Zhang2022, 1.3, 0.751),
+            (KernelKind::WendlandC2, 1.3, 0.974),
+            (KernelKind::WendlandC2, 1.5, 0.997),
+        ] {
+            let m = lattice_moment(kind, eta);
+            assert!(
+                (m - quoted).abs() < 5e-4,
+                "{} at h/dx = {eta}: {m}",
+                kind.name()
+            );
+        }
+    }
+
     #[test]
     fn zhang2022_is_finite_near_zero_and_gradient_zero_at_zero() {
         let h = 0.1;

@@ -2,7 +2,7 @@
 //! dry-bed column collapse against Martin & Moyce (1952) and Koshizuka & Oka (1996). Each is
 //! run with the paper's kernel and with the cubic spline and Wendland C2.
 
-use super::{set, Observer, Profile, Registered, Series};
+use super::{leak, set, Observer, Profile, Registered, Series};
 use crate::metrics::{bore_position, depth_profile, rms_against, surge_front};
 use crate::results::{Check, ToleranceKind};
 use crate::stoker::Stoker;
@@ -45,10 +45,6 @@ pub fn register() -> Vec<Registered> {
         });
     }
     out
-}
-
-fn leak(s: String) -> &'static str {
-    Box::leak(s.into_boxed_str())
 }
 
 /// quick: Δx = 1 cm, 1.5 m tank, adaptive step; standard: the paper's Δx and Δt in a 1.5 m

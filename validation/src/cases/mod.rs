@@ -109,6 +109,12 @@ impl Registered {
     }
 }
 
+/// A name built at registration that lives for the whole run (the registry is built a few
+/// times per process, so this leaks a few hundred bytes at most).
+pub(crate) fn leak(s: String) -> &'static str {
+    Box::leak(s.into_boxed_str())
+}
+
 /// Shorthand for an override pair.
 pub fn set(k: &str, v: impl ToString) -> (String, String) {
     (k.to_string(), v.to_string())
@@ -141,7 +147,7 @@ pub fn derived() -> Vec<Derived> {
         summary: "observed order of convergence and GCI of the Laplace drop over three resolutions",
         inputs: surface::LAPLACE_LEVELS
             .iter()
-            .map(|(l, _, _)| &*Box::leak(format!("laplace-drop-{l}").into_boxed_str()))
+            .map(|(l, _, _)| leak(format!("laplace-drop-{l}")))
             .collect(),
         derive: crate::convergence::derive,
     }]

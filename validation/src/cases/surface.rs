@@ -1,17 +1,13 @@
 //! Surface-tension cases: static Laplace drops (two-phase and free surface, three
 //! resolutions), the paper's square drop (Table 1) and square bubble (Table 2).
 
-use super::{set, Observer, Profile, Registered, Series};
+use super::{leak, set, Observer, Profile, Registered, Series};
 use crate::metrics::roundness;
 use crate::results::{Check, ToleranceKind};
 use solver::case::Case;
 use solver::particles::V2;
 use solver::sim::Simulation;
 use solver::surface::Interface;
-
-fn leak(s: String) -> &'static str {
-    Box::leak(s.into_boxed_str())
-}
 
 const LAPLACE: &str = include_str!("../../cases/laplace-drop.toml");
 const LAPLACE_FREE: &str = include_str!("../../cases/laplace-drop-free.toml");
