@@ -29,7 +29,30 @@ pub struct Study {
 /// error, checked against first order.
 pub fn derive(name: &str, inputs: &[CaseResult]) -> CaseResult {
     let first = &inputs[0];
-    let mut out = CaseResult {
+    let mut out = combined(name, inputs);
+    if let Some(bad) = inputs
+        .iter()
+        .find(|r| r.status == Status::Diverged || r.status == Status::Error)
+    {
+        out.status = Status::Error;
+        out.error = Some(
+            format!(
+                "input {} is {:?}: no convergence study",
+                bad.case, bad.status
+            )
+            .to_lowercase(),
+        );
+        return out;
+    }
+    derive_studies(out, first, inputs)
+}
+
+/// A result that stands for several runs: their particles (largest), steps and wall time
+/// (summed), throughput (time-weighted), the first one's profile, kernel and commit; no
+/// checks yet.
+pub fn combined(name: &str, inputs: &[CaseResult]) -> CaseResult {
+    let first = &inputs[0];
+    CaseResult {
         case: name.to_string(),
         profile: first.profile.clone(),
         status: Status::Pass,
@@ -56,21 +79,10 @@ pub fn derive(name: &str, inputs: &[CaseResult]) -> CaseResult {
         divergence: None,
         error: None,
         extra: serde_json::Value::Null,
-    };
-    if let Some(bad) = inputs
-        .iter()
-        .find(|r| r.status == Status::Diverged || r.status == Status::Error)
-    {
-        out.status = Status::Error;
-        out.error = Some(
-            format!(
-                "input {} is {:?}: no convergence study",
-                bad.case, bad.status
-            )
-            .to_lowercase(),
-        );
-        return out;
     }
+}
+
+fn derive_studies(mut out: CaseResult, first: &CaseResult, inputs: &[CaseResult]) -> CaseResult {
     let mut studies = Vec::new();
     for c in &first.checks {
         if c.reference == 0.0 {

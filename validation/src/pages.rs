@@ -38,17 +38,18 @@ fn band_for(
     };
     let band = reference
         .iter()
-        .map(|&(x, y)| {
-            let d = match c.tolerance_kind {
-                ToleranceKind::Abs => c.tolerance,
-                ToleranceKind::Rel => c.tolerance * y.abs(),
-            };
-            (x, y - d, y + d)
+        .map(|&(x, y)| match c.tolerance_kind {
+            ToleranceKind::Abs => (x, y - c.tolerance, y + c.tolerance),
+            ToleranceKind::Rel => (x, y - c.tolerance * y.abs(), y + c.tolerance * y.abs()),
+            ToleranceKind::AtLeast => (x, y - c.tolerance, y - c.tolerance),
+            ToleranceKind::AtMost => (x, y + c.tolerance, y + c.tolerance),
         })
         .collect();
     let label = match c.tolerance_kind {
         ToleranceKind::Abs => format!("tolerance ± {}", num(c.tolerance)),
         ToleranceKind::Rel => format!("tolerance ± {} %", num(100.0 * c.tolerance)),
+        ToleranceKind::AtLeast => format!("bound: at least reference − {}", num(c.tolerance)),
+        ToleranceKind::AtMost => format!("bound: at most reference + {}", num(c.tolerance)),
     };
     (band, label)
 }
@@ -192,6 +193,53 @@ pub fn write_case_page(dir: &Path, r: &CaseResult) -> std::io::Result<()> {
                 format!("depth profile at t = {t:.3} s against Stoker"),
                 plots::line_chart(&dir.join(&file), &chart),
             );
+        }
+    }
+    // A sweep (rising bubbles over the density ratio): each probe over time, one line per run,
+    // like the paper's Figures 7-10 and 12-14.
+    if let (Some(inputs), Some(ratios)) = (
+        r.extra.get("inputs").and_then(|v| v.as_array()),
+        r.extra.get("ratios").and_then(|v| v.as_array()),
+    ) {
+        let parent = dir.parent().unwrap_or(dir);
+        let runs: Vec<(String, Vec<String>, Vec<Vec<f64>>)> = inputs
+            .iter()
+            .zip(ratios)
+            .filter_map(|(n, ratio)| {
+                let (cols, rows) = read_csv(&parent.join(n.as_str()?).join("series.csv"))?;
+                Some((format!("ρ_g/ρ_f = {}", ratio.as_f64()?), cols, rows))
+            })
+            .collect();
+        if let Some((_, first_cols, _)) = runs.first() {
+            for name in first_cols.iter().filter(|c| *c != "t") {
+                let series: Vec<Series> = runs
+                    .iter()
+                    .filter_map(|(label, cols, rows)| {
+                        let (kt, k) = (
+                            cols.iter().position(|c| c == "t")?,
+                            cols.iter().position(|c| c == name)?,
+                        );
+                        Some(Series {
+                            label: label.clone(),
+                            points: rows.iter().map(|row| (row[kt], row[k])).collect(),
+                            style: Style::Line,
+                        })
+                    })
+                    .collect();
+                let chart = Chart {
+                    title: format!("{} — {name}", r.case),
+                    x: "t (s)".into(),
+                    y: name.clone(),
+                    series,
+                    ..Chart::default()
+                };
+                let file = format!("sweep_{name}.png");
+                fig(
+                    &file,
+                    format!("{name} over time for every density ratio"),
+                    plots::line_chart(&dir.join(&file), &chart),
+                );
+            }
         }
     }
     // Particle snapshots.

@@ -115,6 +115,8 @@ pub fn checks_table(c: &CaseResult) -> String {
         let tol = match k.tolerance_kind {
             ToleranceKind::Abs => format!("± {}", num(k.tolerance)),
             ToleranceKind::Rel => format!("± {} %", num(100.0 * k.tolerance)),
+            ToleranceKind::AtLeast => format!("≥ reference − {}", num(k.tolerance)),
+            ToleranceKind::AtMost => format!("≤ reference + {}", num(k.tolerance)),
         };
         let _ = writeln!(
                 h,

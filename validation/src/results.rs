@@ -16,6 +16,10 @@ pub enum ToleranceKind {
     Abs,
     /// |value − reference| ≤ tolerance · |reference|.
     Rel,
+    /// value ≥ reference − tolerance (a one-sided claim such as "more than 0.3 m/s").
+    AtLeast,
+    /// value ≤ reference + tolerance (a one-sided claim such as "less than 0.03 m/s").
+    AtMost,
 }
 
 /// One metric compared with its reference.
@@ -63,9 +67,11 @@ impl Check {
         basis: impl Into<String>,
     ) -> Check {
         let err = (value - reference).abs();
-        let bound = match tolerance_kind {
-            ToleranceKind::Abs => tolerance,
-            ToleranceKind::Rel => tolerance * reference.abs(),
+        let pass = match tolerance_kind {
+            ToleranceKind::Abs => err <= tolerance,
+            ToleranceKind::Rel => err <= tolerance * reference.abs(),
+            ToleranceKind::AtLeast => value >= reference - tolerance,
+            ToleranceKind::AtMost => value <= reference + tolerance,
         };
         Check {
             id: id.into(),
@@ -78,7 +84,7 @@ impl Check {
             unit: unit.into(),
             source: source.into(),
             basis: basis.into(),
-            pass: err <= bound,
+            pass,
         }
     }
 }
@@ -239,5 +245,8 @@ mod tests {
         assert!(c(10.9, ToleranceKind::Rel));
         assert!(!c(11.1, ToleranceKind::Rel));
         assert!(!c(f64::NAN, ToleranceKind::Rel));
+        assert!(c(9.95, ToleranceKind::AtLeast) && !c(9.85, ToleranceKind::AtLeast));
+        assert!(c(10.05, ToleranceKind::AtMost) && !c(10.15, ToleranceKind::AtMost));
+        assert!(!c(f64::NAN, ToleranceKind::AtLeast) && !c(f64::NAN, ToleranceKind::AtMost));
     }
 }

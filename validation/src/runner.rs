@@ -308,7 +308,8 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
             io_error = Some(e);
         }
     }
-    while sim.time < case.time.end {
+    let mut stopped_early = false;
+    while sim.time < case.time.end && !stopped_early {
         let t0 = Instant::now();
         let r = sim.step();
         step_seconds += t0.elapsed().as_secs_f64();
@@ -348,6 +349,7 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
             if let Some(e) = write_vtk(&sim, &mut vtk_index) {
                 io_error = Some(e);
             }
+            stopped_early = observer.finished();
         }
         while snap_idx < snap_times.len() && sim.time >= snap_times[snap_idx] - 1e-12 {
             observer.at_time(snap_times[snap_idx], &sim);
@@ -428,7 +430,7 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
         checks,
         divergence,
         error: io_error,
-        extra: observer.extra(),
+        extra: observer.extra(&series),
     };
     if let Ok(text) = serde_json::to_string_pretty(&result) {
         let _ = write_atomic(&dir.join("result.json"), text.as_bytes());

@@ -218,7 +218,7 @@ impl Observer for WetDamBreak {
         }
     }
 
-    fn extra(&self) -> serde_json::Value {
+    fn extra(&self, _series: &Series) -> serde_json::Value {
         serde_json::json!({ "profiles": self.profiles, "stoker": {
             "h0": self.stoker.h0, "h1": self.stoker.h1, "h2": self.stoker.h2,
             "u2": self.stoker.u2, "bore_speed": self.stoker.s } })
@@ -359,7 +359,7 @@ impl Observer for DryDamBreak {
             .collect()
     }
 
-    fn extra(&self) -> serde_json::Value {
+    fn extra(&self, _series: &Series) -> serde_json::Value {
         let refs = dry_references();
         serde_json::json!({ "references": refs, "a": self.a })
     }

@@ -5,6 +5,7 @@
 //! records probes over time and turns them into checks.
 
 pub mod dam_break;
+pub mod rising;
 pub mod surface;
 
 use crate::results::Check;
@@ -64,8 +65,8 @@ pub trait Observer {
     fn at_time(&mut self, _target: f64, _sim: &Simulation) {}
     /// The checks, from the recorded series and snapshots.
     fn checks(&self, series: &Series) -> Vec<Check>;
-    /// Case-specific data for the report.
-    fn extra(&self) -> serde_json::Value {
+    /// Case-specific data for the report (and for sweeps over runs), from the recorded series.
+    fn extra(&self, _series: &Series) -> serde_json::Value {
         serde_json::Value::Null
     }
     /// State to carry through a checkpoint (what `at_time`/`sample` accumulated).
@@ -74,6 +75,11 @@ pub trait Observer {
     }
     /// Restores what [`Observer::save_state`] returned.
     fn load_state(&mut self, _state: &serde_json::Value) {}
+    /// Whether the run has reached what it was for (e.g. the bubble reached the top) and may
+    /// stop before `time.end`; asked after each sample.
+    fn finished(&self) -> bool {
+        false
+    }
 }
 
 /// A registered case.
@@ -125,6 +131,7 @@ pub fn registry() -> Vec<Registered> {
     let mut r = Vec::new();
     r.extend(dam_break::register());
     r.extend(surface::register());
+    r.extend(rising::register());
     r
 }
 
@@ -142,15 +149,36 @@ pub struct Derived {
 
 /// Every derived result.
 pub fn derived() -> Vec<Derived> {
-    vec![Derived {
-        name: "laplace-drop-convergence",
-        summary: "observed order of convergence and GCI of the Laplace drop over three resolutions",
-        inputs: surface::LAPLACE_LEVELS
-            .iter()
-            .map(|(l, _, _)| leak(format!("laplace-drop-{l}")))
-            .collect(),
-        derive: crate::convergence::derive,
-    }]
+    vec![
+        Derived {
+            name: "laplace-drop-convergence",
+            summary:
+                "observed order of convergence and GCI of the Laplace drop over three resolutions",
+            inputs: surface::LAPLACE_LEVELS
+                .iter()
+                .map(|(l, _, _)| leak(format!("laplace-drop-{l}")))
+                .collect(),
+            derive: crate::convergence::derive,
+        },
+        Derived {
+            name: "rising-bubble-sweep",
+            summary: "case A over ρ_g/ρ_f = 0.11-0.55: the trends the paper claims (A1, A3, A4)",
+            inputs: rising::RATIOS_A
+                .iter()
+                .map(|&r| rising::name_a(r, false))
+                .collect(),
+            derive: rising::sweep_a,
+        },
+        Derived {
+            name: "bubble-pair-sweep",
+            summary: "case B over ρ_g/ρ_f = 0.11-0.44: the trends the paper claims (B2)",
+            inputs: rising::RATIOS_B
+                .iter()
+                .map(|&r| rising::name_b(r, false))
+                .collect(),
+            derive: rising::sweep_b,
+        },
+    ]
 }
 
 /// A case by name.
