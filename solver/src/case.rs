@@ -767,6 +767,26 @@ impl Case {
                         );
                     }
                 }
+                crate::surface::SurfaceTension::Morris2000(
+                    crate::surface::morris2000::Params { sigma, threshold },
+                )
+                | crate::surface::SurfaceTension::Adami2010(crate::surface::adami2010::Params {
+                    sigma,
+                    threshold,
+                }) => {
+                    let k = "physics.surface_tension";
+                    non_negative(file, &format!("{k}.sigma"), *sigma)?;
+                    positive(file, &format!("{k}.threshold"), *threshold)?;
+                    if self.numerics.kernel == crate::kernel::KernelKind::Zhang2022 {
+                        return bad(
+                            &format!("{k}.model"),
+                            format!(
+                                "`{}` needs a kernel that is finite at r = 0 (its colour and curvature sums include W(0)); the zhang2022 kernel is singular there: use wendland_c2 or cubic_spline",
+                                st.name()
+                            ),
+                        );
+                    }
+                }
             }
         }
         if let Some(h) = &self.initial.hydrostatic {

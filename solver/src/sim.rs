@@ -586,6 +586,18 @@ impl Simulation {
                 &mut self.surface,
                 &mut self.surface_scratch,
             ),
+            Some(SurfaceTension::Morris2000(p)) => crate::surface::morris2000::compute::<K>(
+                p,
+                &self.fluid,
+                &self.nb_fluid,
+                &mut self.surface,
+            ),
+            Some(SurfaceTension::Adami2010(p)) => crate::surface::adami2010::compute::<K>(
+                p,
+                &self.fluid,
+                &self.nb_fluid,
+                &mut self.surface,
+            ),
         }
     }
 

@@ -142,6 +142,16 @@ const EDITS: &[(&str, &str, &str)] = &[
         "[physics]\nexplicit_buoyancy = { liquid = \"oil\" }\n[time]",
     ),
     (
+        "csf model with the singular kernel",
+        "[time]",
+        "[physics.surface_tension]\nmodel = \"morris2000\"\nsigma = 1.0\n[time]",
+    ),
+    (
+        "unknown surface-tension model",
+        "[time]",
+        "[physics.surface_tension]\nmodel = \"magic\"\nsigma = 1.0\n[time]",
+    ),
+    (
         "hydrostatic on unknown phase",
         "[time]",
         "[initial.hydrostatic]\nphase = \"oil\"\nsurface = 1.0\n[time]",

@@ -6,6 +6,10 @@ use solver::sim::Simulation;
 use solver::surface::Interface;
 
 fn drop_case(radius: f64, dx: f64, two_phase: bool, extra: &str) -> Case {
+    drop_case_model("zhang2022", radius, dx, two_phase, extra)
+}
+
+fn drop_case_model(model: &str, radius: f64, dx: f64, two_phase: bool, extra: &str) -> Case {
     let outer = if two_phase {
         r#"
 [[phases]]
@@ -51,7 +55,7 @@ end = 1.0
 output_interval = 0.1
 step = {{ mode = "adaptive" }}
 [physics.surface_tension]
-model = "zhang2022"
+model = "{model}"
 sigma = 1.0
 {extra}
 "#
@@ -277,4 +281,77 @@ fn curvature_of_a_sine_interface() {
     );
     assert!(n > 50);
     assert!(mean < 0.2, "mean curvature error {mean}");
+}
+
+/// The CSF models (Morris 2000, Adami et al. 2010) on the same lattice drops: every normal
+/// into the particle's own phase (towards the centre on the drop side), no force in the bulk,
+/// and the |∇C|-weighted curvature of the right sign and size. On a lattice-cut circle the
+/// colour normals follow the staircase: measured κR = 1.18-1.62 (errors 18-62 %, larger at the
+/// finer lattice), so the bound here is only κR within [0.5, 2]; after the drop relaxes in the
+/// harness (`laplace-drop-medium`) the curvature is within 10-21 % and Δp within 10 %.
+#[test]
+fn csf_models_recover_the_curvature_of_lattice_drops() {
+    for model in ["morris2000", "adami2010"] {
+        for (radius, dx) in [(0.25, 0.01), (0.25, 0.02)] {
+            let sim = Simulation::new(&drop_case_model(model, radius, dx, true, "")).unwrap();
+            let (_, spread, inward, n) = drop_stats(&sim, 0);
+            // The force is σκ∇C: the curvature that acts is the |∇C|-weighted one.
+            let f = &sim.fluid;
+            let (mut kw, mut w) = (0.0, 0.0);
+            for i in 0..f.len() {
+                if f.phase[i] == 0 && sim.surface.flag[i] == Interface::Interface {
+                    let g = sim.surface.grad[i].norm() * f.mass[i] / f.rho[i];
+                    kw += sim.surface.kappa[i] * g;
+                    w += g;
+                }
+            }
+            let k = kw / w;
+            let err = (k * radius - 1.0).abs();
+            println!(
+                "{model} R/dx = {:.1}: mean κR = {:.4} (error {:.1} %), spread {:.1} %, {n} particles, inward {:.3}",
+                radius / dx,
+                k * radius,
+                100.0 * err,
+                100.0 * spread,
+                inward
+            );
+            assert!(n > 0, "{model}: no interface particles");
+            assert!(
+                err < 1.0 && k * radius > 0.5,
+                "{model} R/dx = {}: κR = {}",
+                radius / dx,
+                k * radius
+            );
+            assert_eq!(inward, 1.0, "{model}: a drop-side normal points outward");
+            // Bulk particles carry nothing.
+            let c = V2::new(0.5, 0.5);
+            for i in 0..f.len() {
+                if ((f.pos[i] - c).norm() - radius).abs() > 3.0 * 1.3 * dx {
+                    assert_eq!(
+                        sim.surface.accel[i],
+                        V2::zeros(),
+                        "{model}: force in the bulk"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn csf_net_force_on_a_closed_drop_is_small() {
+    for model in ["morris2000", "adami2010"] {
+        let sim = Simulation::new(&drop_case_model(model, 0.25, 0.01, true, "")).unwrap();
+        let f = &sim.fluid;
+        let (mut net, mut total) = (V2::zeros(), 0.0);
+        for i in 0..f.len() {
+            let fi = sim.surface.accel[i] * f.mass[i];
+            net += fi;
+            total += fi.norm();
+        }
+        println!("{model}: |ΣF|/Σ|F| = {:.2e}", net.norm() / total);
+        assert!(total > 0.0);
+        // Not pairwise antisymmetric, so only the drop's symmetry cancels it.
+        assert!(net.norm() / total < 1e-3, "{model}: {}", net.norm() / total);
+    }
 }

@@ -3,11 +3,16 @@
 //! | `physics.surface_tension.model` | module | reference |
 //! |---|---|---|
 //! | `zhang2022` | [`zhang2022`] | Zhang et al. 2022, Energies 15:7132, Eqs. 7, 11-16 |
+//! | `morris2000` | [`morris2000`] | Morris 2000, Int. J. Numer. Meth. Fluids 33:333 (CSF of Brackbill et al. 1992) |
+//! | `adami2010` | [`adami2010`] | Adami, Hu & Adams 2010, J. Comput. Phys. 229:5011 |
 //!
 //! Every model fills a [`SurfaceState`]: for each fluid particle its interface flag, the
 //! curvature κ (1/m), the unit normal n and the surface-tension acceleration f_S/ρ (m/s²),
 //! which the momentum equation adds (Eq. 4).
 
+pub mod adami2010;
+pub mod csf;
+pub mod morris2000;
 pub mod zhang2022;
 
 use crate::particles::V2;
@@ -19,6 +24,10 @@ use serde::{Deserialize, Serialize};
 pub enum SurfaceTension {
     /// The particle-scale model of Zhang et al. 2022.
     Zhang2022(zhang2022::Params),
+    /// Colour-function CSF, Morris 2000.
+    Morris2000(morris2000::Params),
+    /// Multi-phase CSF with reproducing divergence, Adami, Hu & Adams 2010.
+    Adami2010(adami2010::Params),
 }
 
 impl SurfaceTension {
@@ -26,6 +35,8 @@ impl SurfaceTension {
     pub fn sigma(&self) -> f64 {
         match self {
             SurfaceTension::Zhang2022(p) => p.sigma,
+            SurfaceTension::Morris2000(p) => p.sigma,
+            SurfaceTension::Adami2010(p) => p.sigma,
         }
     }
 
@@ -33,6 +44,8 @@ impl SurfaceTension {
     pub fn name(&self) -> &'static str {
         match self {
             SurfaceTension::Zhang2022(_) => "zhang2022",
+            SurfaceTension::Morris2000(_) => "morris2000",
+            SurfaceTension::Adami2010(_) => "adami2010",
         }
     }
 }
@@ -64,8 +77,10 @@ pub struct SurfaceState {
     pub normal: Vec<V2>,
     /// Surface-tension acceleration f_S/ρ, m/s².
     pub accel: Vec<V2>,
-    /// Local band thickness ℓ used in the normalisation, m.
+    /// Local band thickness ℓ used in the normalisation, m (zhang2022 only).
     pub band: Vec<f64>,
+    /// Colour gradient ∇C, 1/m (CSF models only).
+    pub grad: Vec<V2>,
 }
 
 impl SurfaceState {
@@ -81,5 +96,7 @@ impl SurfaceState {
         self.accel.resize(n, V2::zeros());
         self.band.clear();
         self.band.resize(n, 0.0);
+        self.grad.clear();
+        self.grad.resize(n, V2::zeros());
     }
 }
