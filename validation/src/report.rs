@@ -84,7 +84,90 @@ pub fn write(dir: &Path, results: &[CaseResult]) -> std::io::Result<()> {
             crate::pages::write_case_page(&case_dir, c)?;
         }
     }
+    if results.iter().any(|c| in_scorecard(&c.case)) {
+        write_atomic(&dir.join("scorecard.html"), scorecard(results).as_bytes())?;
+    }
     write_atomic(&dir.join("index.html"), html(&summary).as_bytes())
+}
+
+fn in_scorecard(case: &str) -> bool {
+    crate::cases::scorecard()
+        .iter()
+        .any(|(_, runs)| runs.iter().any(|(_, n)| *n == case))
+}
+
+/// Error of a check as text: relative to a non-zero reference, else the value.
+fn check_error(k: &crate::results::Check) -> String {
+    if k.reference != 0.0 && matches!(k.tolerance_kind, ToleranceKind::Abs | ToleranceKind::Rel) {
+        format!(
+            "{:+.1} %",
+            100.0 * (k.value - k.reference) / k.reference.abs()
+        )
+    } else {
+        num(k.value)
+    }
+}
+
+/// The scorecard page: each surface-tension model (columns) on each test (rows): whether it
+/// ran stably, every check's error and pass or fail, and the cost.
+fn scorecard(results: &[CaseResult]) -> String {
+    let card = crate::cases::scorecard();
+    let models: Vec<&str> = card
+        .first()
+        .map(|(_, r)| r.iter().map(|(m, _)| *m).collect())
+        .unwrap_or_default();
+    let mut h = String::new();
+    let _ = write!(
+        h,
+        "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>Scorecard</title><style>{CSS}</style></head><body>\n<p><a href=\"index.html\">← all cases</a></p>\n<h1>Surface-tension scorecard</h1>\n<p>Each cell: status (ran stably to its end or not), every check as error against its reference (relative for two-sided checks, the value for one-sided ones) and pass or fail, then the cost in particle-steps/s. Models: zhang2022 (Zhang et al. 2022), morris2000 (Morris 2000, CSF), adami2010 (Adami, Hu &amp; Adams 2010).</p>\n<div class=\"scroll\"><table><tr><th>test</th>"
+    );
+    for m in &models {
+        let _ = write!(h, "<th>{}</th>", esc(m));
+    }
+    h.push_str("</tr>\n");
+    for (test, runs) in &card {
+        let _ = write!(h, "<tr><td>{}</td>", esc(test));
+        for (_, name) in runs {
+            match results.iter().find(|r| r.case == *name) {
+                None => h.push_str("<td>not run</td>"),
+                Some(r) => {
+                    let stable = match r.status {
+                        Status::Pass | Status::Fail => "stable".to_string(),
+                        Status::Diverged => format!(
+                            "diverged at t = {}",
+                            r.divergence.as_ref().map_or("?".into(), |d| num(d.time))
+                        ),
+                        Status::Error => "error".to_string(),
+                    };
+                    let _ = write!(
+                        h,
+                        "<td><a href=\"{0}/index.html\">{0}</a><br><span class=\"{1}\">{1}</span> ({2})<br>",
+                        esc(name),
+                        status_name(r.status),
+                        esc(&stable)
+                    );
+                    for k in &r.checks {
+                        let _ = write!(
+                            h,
+                            "<small>{}: {} <span class=\"{}\">{}</span></small><br>",
+                            esc(&k.id),
+                            esc(&check_error(k)),
+                            if k.pass { "pass" } else { "fail" },
+                            if k.pass { "pass" } else { "fail" }
+                        );
+                    }
+                    let _ = write!(
+                        h,
+                        "{:.2e} particle-steps/s</td>",
+                        r.particle_steps_per_second
+                    );
+                }
+            }
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table></div>\n</body></html>\n");
+    h
 }
 
 /// The divergence or error of a case, as HTML paragraphs (empty when it ran through).
@@ -184,6 +267,9 @@ fn html(s: &Summary) -> String {
         );
     }
     h.push_str("</table></div>\n");
+    if s.cases.iter().any(|c| in_scorecard(&c.case)) {
+        h.push_str("<p><a href=\"scorecard.html\">Scorecard: every surface-tension model on the same tests</a></p>\n");
+    }
     for c in &s.cases {
         let _ = writeln!(
             h,

@@ -96,8 +96,8 @@ fn quick_profile_writes_every_result_and_the_summary() {
                 "  {} = {} (ref {} ± {} {}) {}\n",
                 k["id"].as_str().unwrap(),
                 round(k["value"].as_f64().unwrap_or(f64::NAN), 3),
-                round(k["reference"].as_f64().unwrap(), 3),
-                round(k["tolerance"].as_f64().unwrap(), 3),
+                round(k["reference"].as_f64().unwrap_or(f64::NAN), 3),
+                round(k["tolerance"].as_f64().unwrap_or(f64::NAN), 3),
                 k["tolerance_kind"].as_str().unwrap(),
                 if k["pass"].as_bool().unwrap() {
                     "pass"
@@ -125,6 +125,9 @@ fn quick_profile_writes_every_result_and_the_summary() {
 /// page (the report works offline from its folder), and every PNG is under 300 KB.
 fn every_link_resolves(out: &Path) {
     let mut pages = vec![out.join("index.html")];
+    // The scorecard cases are in every profile, so the page is always written.
+    assert!(out.join("scorecard.html").is_file(), "no scorecard page");
+    pages.push(out.join("scorecard.html"));
     for e in std::fs::read_dir(out).unwrap().flatten() {
         let p = e.path().join("index.html");
         if p.is_file() {

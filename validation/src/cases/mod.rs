@@ -5,6 +5,7 @@
 //! records probes over time and turns them into checks.
 
 pub mod dam_break;
+pub mod hysing;
 pub mod rising;
 pub mod surface;
 
@@ -132,7 +133,47 @@ pub fn registry() -> Vec<Registered> {
     r.extend(dam_break::register());
     r.extend(surface::register());
     r.extend(rising::register());
+    r.extend(surface::square_bubble_levels());
+    r.extend(hysing::register());
+    for m in OTHER_MODELS {
+        r.extend(surface::with_model(m));
+        r.push(hysing::with_model(m));
+        r.push(rising::with_model(m));
+    }
     r
+}
+
+/// Surface-tension models run beside the paper's on the scorecard cases.
+pub const OTHER_MODELS: [&str; 2] = ["morris2000", "adami2010"];
+
+/// The scorecard: (test, the case each model runs it as), the paper's model first.
+pub fn scorecard() -> Vec<(&'static str, Vec<(&'static str, &'static str)>)> {
+    let row = |test: &'static str, paper: &'static str, other: fn(&str) -> String| {
+        let mut v = vec![("zhang2022", paper)];
+        v.extend(OTHER_MODELS.iter().map(|m| (*m, leak(other(m)))));
+        (test, v)
+    };
+    vec![
+        row("Laplace drop (medium)", "laplace-drop-medium", |m| {
+            format!("laplace-drop-medium-{m}")
+        }),
+        row(
+            "square drop (Wendland C2)",
+            "square-drop-wendland-c2",
+            |m| format!("square-drop-{m}"),
+        ),
+        row(
+            "square bubble (Wendland C2)",
+            "square-bubble-wendland-c2",
+            |m| format!("square-bubble-{m}"),
+        ),
+        row("Hysing test case 1 (medium)", "hysing-tc1-medium", |m| {
+            format!("hysing-tc1-medium-{m}")
+        }),
+        row("rising bubble, ratio 0.11", "rising-bubble-0.11", |m| {
+            format!("rising-bubble-0.11-{m}")
+        }),
+    ]
 }
 
 /// A result computed from other results (a convergence study over resolutions).
@@ -157,6 +198,27 @@ pub fn derived() -> Vec<Derived> {
             inputs: surface::LAPLACE_LEVELS
                 .iter()
                 .map(|(l, _, _)| leak(format!("laplace-drop-{l}")))
+                .collect(),
+            derive: crate::convergence::derive,
+        },
+        Derived {
+            name: "hysing-tc1-convergence",
+            summary: "Hysing test case 1 over three resolutions: observed orders, GCI, and the finest run against the benchmark with the GCI added to the tolerance",
+            inputs: hysing::LEVELS
+                .iter()
+                .map(|(l, _, _)| leak(format!("hysing-tc1-{l}")))
+                .collect(),
+            derive: hysing::convergence,
+        },
+        Derived {
+            name: "square-bubble-convergence",
+            summary: "square bubble (Wendland C2) over three resolutions: observed orders and GCI",
+            inputs: surface::SQUARE_BUBBLE_LEVELS
+                .iter()
+                .map(|(l, _)| match *l {
+                    "medium" => "square-bubble-wendland-c2",
+                    l => leak(format!("square-bubble-wendland-c2-{l}")),
+                })
                 .collect(),
             derive: crate::convergence::derive,
         },

@@ -116,6 +116,24 @@ pub fn register() -> Vec<Registered> {
     out
 }
 
+/// Case A at ratio 0.11 with another surface-tension model (for the scorecard).
+pub fn with_model(model: &'static str) -> Registered {
+    Registered {
+        name: leak(format!("rising-bubble-0.11-{model}")),
+        summary: leak(format!(
+            "paper Sec. 4.1 case A, ρ_g/ρ_f = 0.11, {model} surface tension"
+        )),
+        file: "validation/cases/rising-bubble.toml",
+        toml: CASE_A,
+        variant: vec![
+            set("phases[1].rho0", 0.11),
+            set("physics.surface_tension.model", model),
+        ],
+        profile: profile_a,
+        observer: |c| Box::new(Rising::new(c)),
+    }
+}
+
 /// quick: Δx = 0.2 m for 2 s (runs, checks mostly unreached); standard: Δx = 0.1 m, adaptive
 /// step, until the bubble reaches the top (at most the paper's 125 s); paper: Δx = 0.025 m
 /// (24,343 + 1,257 particles; the paper has 24,273 + 1,083), Δt = 5e-5 s, to the top or 125 s.

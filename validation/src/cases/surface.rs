@@ -113,6 +113,83 @@ pub fn register() -> Vec<Registered> {
     out
 }
 
+/// Square-bubble resolutions of its convergence study (Wendland C2): (level, standard Δx), m;
+/// the medium level is `square-bubble-wendland-c2` itself; quick runs use twice the Δx.
+pub const SQUARE_BUBBLE_LEVELS: [(&str, f64); 3] =
+    [("coarse", 0.1), ("medium", 0.05), ("fine", 0.025)];
+
+fn square_bubble_level<const K: usize>(p: Profile) -> Vec<(String, String)> {
+    let mut v = square_bubble_profile(p);
+    let dx = SQUARE_BUBBLE_LEVELS[K].1 * if p == Profile::Quick { 2.0 } else { 1.0 };
+    v.push(set("numerics.dx", dx));
+    v
+}
+
+/// The square bubble's coarse and fine levels (the medium one is registered already).
+pub fn square_bubble_levels() -> Vec<Registered> {
+    [(0usize, "coarse"), (2, "fine")]
+        .into_iter()
+        .map(|(k, level)| Registered {
+            name: leak(format!("square-bubble-wendland-c2-{level}")),
+            summary: leak(format!(
+                "square bubble, Wendland C2, {level} level of its convergence study (Δx = {} m)",
+                SQUARE_BUBBLE_LEVELS[k].1
+            )),
+            file: "validation/cases/square-bubble.toml",
+            toml: SQUARE_BUBBLE,
+            variant: vec![set("numerics.kernel", "wendland_c2")],
+            profile: [
+                square_bubble_level::<0>,
+                square_bubble_level::<1>,
+                square_bubble_level::<2>,
+            ][k],
+            observer: |c| Box::new(Relaxation::new(c, 1, true)),
+        })
+        .collect()
+}
+
+/// The medium Laplace drop, the square drop and the square bubble (both with Wendland C2:
+/// the CSF models refuse the singular paper kernel) with another surface-tension model.
+pub fn with_model(model: &'static str) -> Vec<Registered> {
+    let m = set("physics.surface_tension.model", model);
+    let w = set("numerics.kernel", "wendland_c2");
+    vec![
+        Registered {
+            name: leak(format!("laplace-drop-medium-{model}")),
+            summary: leak(format!(
+                "static two-phase drop, medium resolution, {model} surface tension"
+            )),
+            file: "validation/cases/laplace-drop.toml",
+            toml: LAPLACE,
+            variant: vec![m.clone()],
+            profile: laplace_level::<1>,
+            observer: |c| Box::new(Laplace::new(c, 0)),
+        },
+        Registered {
+            name: leak(format!("square-drop-{model}")),
+            summary: leak(format!(
+                "paper Table 1 square free-surface drop, Wendland C2, {model} surface tension"
+            )),
+            file: "validation/cases/square-drop.toml",
+            toml: SQUARE_DROP,
+            variant: vec![m.clone(), w.clone()],
+            profile: square_drop_profile,
+            observer: |c| Box::new(Relaxation::new(c, 0, false)),
+        },
+        Registered {
+            name: leak(format!("square-bubble-{model}")),
+            summary: leak(format!(
+                "paper Table 2 square bubble in liquid, Wendland C2, {model} surface tension"
+            )),
+            file: "validation/cases/square-bubble.toml",
+            toml: SQUARE_BUBBLE,
+            variant: vec![m, w],
+            profile: square_bubble_profile,
+            observer: |c| Box::new(Relaxation::new(c, 1, true)),
+        },
+    ]
+}
+
 fn laplace_level<const K: usize>(p: Profile) -> Vec<(String, String)> {
     let (_, quick, standard) = LAPLACE_LEVELS[K];
     let dx = if p == Profile::Quick { quick } else { standard };
