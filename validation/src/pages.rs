@@ -8,9 +8,12 @@ use std::fmt::Write;
 use std::path::Path;
 
 /// A series column with a companion reference column and the check that sets its band.
-const REFERENCE_COLUMNS: [(&str, &str, &str); 2] = [
+const REFERENCE_COLUMNS: [(&str, &str, &str); 5] = [
     ("bore_x_from_gate", "stoker_bore_x", "bore_x@t=0.28"),
     ("pressure_jump", "laplace_jump", "pressure_jump"),
+    ("circularity", "reference_circularity", "c_min"),
+    ("yc", "reference_yc", "yc_t3"),
+    ("vc", "reference_vc", "v_max"),
 ];
 
 fn read_csv(path: &Path) -> Option<(Vec<String>, Vec<Vec<f64>>)> {
