@@ -288,7 +288,8 @@ fn curvature_of_a_sine_interface() {
 /// and the |∇C|-weighted curvature of the right sign and size. On a lattice-cut circle the
 /// colour normals follow the staircase: measured κR = 1.18-1.62 (errors 18-62 %, larger at the
 /// finer lattice), so the bound here is only κR within [0.5, 2]; after the drop relaxes in the
-/// harness (`laplace-drop-medium`) the curvature is within 10-21 % and Δp within 10 %.
+/// harness (`laplace-drop-medium-*`, standard) κ is +2.3 % (morris2000) and +20.9 % (adami2010)
+/// and Δp −4.6 % and +4.9 %.
 #[test]
 fn csf_models_recover_the_curvature_of_lattice_drops() {
     for model in ["morris2000", "adami2010"] {
