@@ -11,10 +11,7 @@ fn main() {
     let t_end: f64 = args.next().map_or(1.0, |s| s.parse().expect("T_END"));
     let every: f64 = args.next().map_or(0.1, |s| s.parse().expect("INTERVAL"));
     let sets: Vec<(String, String)> = args
-        .map(|a| {
-            let (k, v) = a.split_once('=').expect("overrides are key=value");
-            (k.to_string(), v.to_string())
-        })
+        .map(|a| solver::case::parse_override(&a).unwrap_or_else(|e| panic!("{e}")))
         .collect();
     let case = Case::from_file_with_overrides(std::path::Path::new(&path), &sets)
         .unwrap_or_else(|e| panic!("{e}"));

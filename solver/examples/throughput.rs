@@ -14,10 +14,7 @@ fn main() {
         .next()
         .map_or(200, |s| s.parse().expect("STEPS must be a number"));
     let sets: Vec<(String, String)> = args
-        .map(|a| {
-            let (k, v) = a.split_once('=').expect("overrides are key=value");
-            (k.to_string(), v.to_string())
-        })
+        .map(|a| solver::case::parse_override(&a).unwrap_or_else(|e| panic!("{e}")))
         .collect();
     let case = Case::from_file_with_overrides(std::path::Path::new(&path), &sets)
         .unwrap_or_else(|e| panic!("{e}"));

@@ -455,6 +455,18 @@ impl Default for Health {
     }
 }
 
+/// Splits one `KEY=VALUE` override (the form of `validation run --set`), trimming both
+/// sides; the message names what is wrong.
+pub fn parse_override(s: &str) -> Result<(String, String), String> {
+    let (k, v) = s
+        .split_once('=')
+        .ok_or_else(|| format!("`{s}` is not KEY=VALUE (for example numerics.dx=0.01)"))?;
+    if k.trim().is_empty() {
+        return Err(format!("`{s}` has an empty key"));
+    }
+    Ok((k.trim().to_string(), v.trim().to_string()))
+}
+
 impl Case {
     /// Reads, parses and validates a case file.
     pub fn from_file(path: &Path) -> Result<Case, CaseError> {
@@ -767,10 +779,11 @@ impl Case {
                         );
                     }
                 }
-                crate::surface::SurfaceTension::Morris2000(
-                    crate::surface::morris2000::Params { sigma, threshold },
-                )
-                | crate::surface::SurfaceTension::Adami2010(crate::surface::adami2010::Params {
+                crate::surface::SurfaceTension::Morris2000(crate::surface::csf::Params {
+                    sigma,
+                    threshold,
+                })
+                | crate::surface::SurfaceTension::Adami2010(crate::surface::csf::Params {
                     sigma,
                     threshold,
                 }) => {

@@ -1,7 +1,7 @@
 //! `validation compare BASE NEW`: two result folders side by side: every check's change,
 //! the checks that flipped, status changes and the throughput ratio, as text and HTML.
 
-use crate::report::{esc, num, status_name, CSS};
+use crate::report::{esc, num, page_head, status_name};
 use crate::results::{read_results, write_atomic, CaseResult};
 use std::fmt::Write;
 use std::path::Path;
@@ -49,10 +49,10 @@ pub fn compare(
     let rows = pair(&base, &new);
     let mut text = String::new();
     let mut flipped = 0usize;
-    let mut html = String::new();
+    let mut html = page_head("compare");
     let _ = write!(
         html,
-        "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>compare</title><style>{CSS}</style></head><body>\n<h1>Comparison</h1><p>BASE <code>{}</code> against NEW <code>{}</code>.</p>\n<div class=\"scroll\"><table><tr><th>case</th><th>check</th><th>base</th><th>new</th><th>change</th><th>base → new</th></tr>\n",
+        "<h1>Comparison</h1><p>BASE <code>{}</code> against NEW <code>{}</code>.</p>\n<div class=\"scroll\"><table><tr><th>case</th><th>check</th><th>base</th><th>new</th><th>change</th><th>base → new</th></tr>\n",
         esc(&base_dir.display().to_string()),
         esc(&new_dir.display().to_string())
     );

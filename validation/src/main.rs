@@ -50,7 +50,7 @@ struct BenchArgs {
     #[arg(long, default_value_t = 200)]
     steps: u64,
     /// Override a case key (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_set)]
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = solver::case::parse_override)]
     sets: Vec<(String, String)>,
 }
 
@@ -74,7 +74,7 @@ struct Common {
     #[arg(long, default_value = "reports")]
     out: PathBuf,
     /// Override a case key, e.g. --set numerics.kernel=wendland_c2 (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_set)]
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = solver::case::parse_override)]
     sets: Vec<(String, String)>,
     /// No progress output.
     #[arg(long)]
@@ -120,16 +120,6 @@ struct ReportArgs {
     /// Folder with the results.
     #[arg(long, default_value = "reports")]
     out: PathBuf,
-}
-
-fn parse_set(s: &str) -> Result<(String, String), String> {
-    let (k, v) = s
-        .split_once('=')
-        .ok_or_else(|| format!("`{s}` is not KEY=VALUE (for example numerics.dx=0.01)"))?;
-    if k.trim().is_empty() {
-        return Err(format!("`{s}` has an empty key"));
-    }
-    Ok((k.trim().to_string(), v.trim().to_string()))
 }
 
 fn parse_shard(s: &str) -> Result<(usize, usize), String> {

@@ -2,7 +2,7 @@
 //! band, dam-break profiles against Stoker, particle snapshots, the parameters used.
 
 use crate::plots::{self, Chart, Colour, Series, Style};
-use crate::report::{checks_table, esc, num, outcome_html, status_name, CSS};
+use crate::report::{checks_table, esc, num, outcome_html, page_head, status_name};
 use crate::results::{write_atomic, CaseResult, ToleranceKind};
 use std::fmt::Write;
 use std::path::Path;
@@ -304,9 +304,10 @@ pub fn write_case_page(dir: &Path, r: &CaseResult) -> std::io::Result<()> {
         .iter()
         .map(|(k, v)| format!("{k}: {v} steps"))
         .collect();
+    h.push_str(&page_head(&r.case));
     let _ = write!(
         h,
-        "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>{0}</title><style>{CSS}</style></head><body>\n<p><a href=\"../index.html\">← all cases</a></p>\n<h1>{0} <span class=\"{1}\">{1}</span></h1>\n<p>Profile {2}, {3} particles, Δx = {4} m, kernel {5}, {6} steps to t = {7:.4} s, {8:.3e} particle-steps/s ({9} neighbour passes per step, {10:.1} neighbours per particle), {11:.1} s wall, {12} threads, commit <code>{13}</code>. Δt from {14:.3e} to {15:.3e} s, governed by {16}.</p>\n",
+        "<p><a href=\"../index.html\">← all cases</a></p>\n<h1>{0} <span class=\"{1}\">{1}</span></h1>\n<p>Profile {2}, {3} particles, Δx = {4} m, kernel {5}, {6} steps to t = {7:.4} s, {8:.3e} particle-steps/s ({9} neighbour passes per step, {10:.1} neighbours per particle), {11:.1} s wall, {12} threads, commit <code>{13}</code>. Δt from {14:.3e} to {15:.3e} s, governed by {16}.</p>\n",
         esc(&r.case),
         status_name(r.status),
         esc(&r.profile),

@@ -30,6 +30,15 @@ td, th { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: left; vertica
 .scroll { overflow-x: auto; } small { color: #555; } img { max-width: 100%; height: auto; } \
 pre { overflow-x: auto; background: #f6f6f6; padding: 0.5em; font-size: 0.8em; }";
 
+/// The start of every page up to and including `<body>`: charset, narrow-screen viewport,
+/// the title and the shared style sheet (no network).
+pub fn page_head(title: &str) -> String {
+    format!(
+        "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>{}</title><style>{CSS}</style></head><body>\n",
+        esc(title)
+    )
+}
+
 /// Number formatting for tables: 4 significant digits.
 pub fn num(v: f64) -> String {
     if !v.is_finite() {
@@ -116,10 +125,10 @@ fn scorecard(results: &[CaseResult]) -> String {
         .first()
         .map(|(_, r)| r.iter().map(|(m, _)| *m).collect())
         .unwrap_or_default();
-    let mut h = String::new();
+    let mut h = page_head("Scorecard");
     let _ = write!(
         h,
-        "<!doctype html><html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>Scorecard</title><style>{CSS}</style></head><body>\n<p><a href=\"index.html\">← all cases</a></p>\n<h1>Surface-tension scorecard</h1>\n<p>Each cell: status (ran stably to its end or not), every check as error against its reference (relative for two-sided checks, the value for one-sided ones) and pass or fail, then the cost in particle-steps/s. Models: zhang2022 (Zhang et al. 2022), morris2000 (Morris 2000, CSF), adami2010 (Adami, Hu &amp; Adams 2010).</p>\n<div class=\"scroll\"><table><tr><th>test</th>"
+        "<p><a href=\"index.html\">← all cases</a></p>\n<h1>Surface-tension scorecard</h1>\n<p>Each cell: status (ran stably to its end or not), every check as error against its reference (relative for two-sided checks, the value for one-sided ones) and pass or fail, then the cost in particle-steps/s. Models: zhang2022 (Zhang et al. 2022), morris2000 (Morris 2000, CSF), adami2010 (Adami, Hu &amp; Adams 2010).</p>\n<div class=\"scroll\"><table><tr><th>test</th>"
     );
     for m in &models {
         let _ = write!(h, "<th>{}</th>", esc(m));
@@ -229,17 +238,13 @@ fn html(s: &Summary) -> String {
         std::env::consts::OS,
         std::env::consts::ARCH
     );
+    h.push_str(&page_head("Validation report"));
     let _ = write!(
         h,
-        r#"<!doctype html><html lang="en"><head><meta charset="utf-8">
-<meta name="viewport" content="width=device-width, initial-scale=1">
-<title>Validation report</title>
-<style>{}</style></head><body>
-<h1>Validation report</h1>
+        r#"<h1>Validation report</h1>
 <p>Profile <b>{}</b>, commit <code>{}</code>, machine: {}. Each case links to its page with plots.</p>
 <div class="scroll"><table><tr><th>case</th><th>status</th><th>checks passed</th><th>particles</th><th>steps</th><th>particle-steps/s</th><th>wall s</th><th>kernel</th><th>Δt governed by</th></tr>
 "#,
-        CSS,
         esc(&s.profile),
         esc(&s.git_commit),
         esc(&machine)

@@ -15,6 +15,16 @@ fn tmp(name: &str) -> PathBuf {
 
 const CASE: &str = "dam-break-dry-wendland-c2";
 
+/// `validation run CASE --profile quick --quiet EXTRA... --out OUT`.
+fn quick_run(out: &Path, extra: &[&str]) -> Command {
+    let mut c = bin();
+    c.args(["run", CASE, "--profile", "quick", "--quiet"])
+        .args(extra)
+        .arg("--out")
+        .arg(out);
+    c
+}
+
 fn read(p: &Path) -> Vec<u8> {
     std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
@@ -24,29 +34,14 @@ fn read(p: &Path) -> Vec<u8> {
 #[test]
 fn a_killed_run_resumes_to_a_bitwise_identical_result() {
     let (a, b) = (tmp("killed"), tmp("whole"));
-    let st = bin()
-        .args(["run", CASE, "--profile", "quick", "--quiet", "--out"])
-        .arg(&b)
-        .status()
-        .unwrap();
+    let st = quick_run(&b, &[]).status().unwrap();
     assert!(matches!(st.code(), Some(0 | 1)));
     let nanos = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .unwrap()
         .subsec_nanos();
     let delay = 150 + (nanos % 700) as u64;
-    let mut child = bin()
-        .args([
-            "run",
-            CASE,
-            "--profile",
-            "quick",
-            "--quiet",
-            "--checkpoint-every",
-            "0.02",
-            "--out",
-        ])
-        .arg(&a)
+    let mut child = quick_run(&a, &["--checkpoint-every", "0.02"])
         .spawn()
         .unwrap();
     std::thread::sleep(std::time::Duration::from_millis(delay));
@@ -54,19 +49,7 @@ fn a_killed_run_resumes_to_a_bitwise_identical_result() {
     let _ = child.wait();
     let had_checkpoint = a.join(CASE).join("checkpoint.bin").is_file();
     println!("killed after {delay} ms; checkpoint present: {had_checkpoint}");
-    let st = bin()
-        .args([
-            "run",
-            CASE,
-            "--profile",
-            "quick",
-            "--quiet",
-            "--checkpoint-every",
-            "0.02",
-            "--resume",
-            "--out",
-        ])
-        .arg(&a)
+    let st = quick_run(&a, &["--checkpoint-every", "0.02", "--resume"])
         .status()
         .unwrap();
     assert!(matches!(st.code(), Some(0 | 1)));
@@ -87,19 +70,7 @@ fn a_killed_run_resumes_to_a_bitwise_identical_result() {
 
 /// Resumes the short quick run in `out`; returns what it printed on stderr.
 fn resume_short(out: &Path) -> String {
-    let o = bin()
-        .args([
-            "run",
-            CASE,
-            "--profile",
-            "quick",
-            "--quiet",
-            "--resume",
-            "--set",
-            "time.end=0.12",
-            "--out",
-        ])
-        .arg(out)
+    let o = quick_run(out, &["--resume", "--set", "time.end=0.12"])
         .output()
         .unwrap();
     String::from_utf8_lossy(&o.stderr).to_string()
@@ -108,42 +79,27 @@ fn resume_short(out: &Path) -> String {
 #[test]
 fn a_checkpoint_from_another_case_or_version_is_refused() {
     let a = tmp("refuse");
-    let st = bin()
-        .args([
-            "run",
-            CASE,
-            "--profile",
-            "quick",
-            "--quiet",
-            "--checkpoint-every",
-            "0.05",
-            "--set",
-            "time.end=0.12",
-            "--out",
-        ])
-        .arg(&a)
-        .status()
-        .unwrap();
+    let st = quick_run(
+        &a,
+        &["--checkpoint-every", "0.05", "--set", "time.end=0.12"],
+    )
+    .status()
+    .unwrap();
     assert!(st.code().is_some());
     let ck = read(&a.join(CASE).join("checkpoint.bin"));
     // Same folder name, other settings: refused.
-    let o = bin()
-        .args([
-            "run",
-            CASE,
-            "--profile",
-            "quick",
-            "--quiet",
+    let o = quick_run(
+        &a,
+        &[
             "--resume",
             "--set",
             "numerics.eta=1.4",
             "--set",
             "time.end=0.12",
-            "--out",
-        ])
-        .arg(&a)
-        .output()
-        .unwrap();
+        ],
+    )
+    .output()
+    .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(

@@ -4,29 +4,13 @@
 //! Eqs. 10-11) and the reproducing divergence for the curvature (their Eq. 20), with the force
 //! σκ∇C. The discretisation is in [`super::csf`].
 //!
-//! Units: σ N/m; `threshold` ε dimensionless (a normal is kept where |∇C| > ε/h).
+//! Parameters: [`super::csf::Params`] (σ in N/m, the normal filter ε).
 
-use super::csf::{self, Form};
+use super::csf::{self, Form, Params};
 use super::SurfaceState;
 use crate::kernel::Kernel;
 use crate::neighbours::ChunkedLists;
 use crate::particles::Fluid;
-use serde::{Deserialize, Serialize};
-
-fn eps() -> f64 {
-    0.01
-}
-
-/// Parameters (`[physics.surface_tension]` with `model = "adami2010"`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Params {
-    /// Surface-tension coefficient σ, N/m.
-    pub sigma: f64,
-    /// ε of the normal filter |∇C| > ε/h.
-    #[serde(default = "eps")]
-    pub threshold: f64,
-}
 
 /// Runs the model for the current particle order.
 pub fn compute<K: Kernel>(
@@ -35,5 +19,5 @@ pub fn compute<K: Kernel>(
     nb: &ChunkedLists,
     state: &mut SurfaceState,
 ) {
-    csf::compute::<K>(Form::Adami2010, prm.sigma, prm.threshold, fluid, nb, state);
+    csf::compute::<K>(Form::Adami2010, prm, fluid, nb, state);
 }

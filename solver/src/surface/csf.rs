@@ -28,6 +28,23 @@ use crate::kernel::Kernel;
 use crate::neighbours::ChunkedLists;
 use crate::particles::{Fluid, V2};
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+fn eps() -> f64 {
+    0.01
+}
+
+/// Parameters of both CSF models (`[physics.surface_tension]` with `model = "morris2000"` or
+/// `"adami2010"`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    /// Surface-tension coefficient σ, N/m.
+    pub sigma: f64,
+    /// ε of the normal filter |∇C| > ε/h (Morris 2000 uses 0.01), dimensionless.
+    #[serde(default = "eps")]
+    pub threshold: f64,
+}
 
 /// Which paper's discretisation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -41,8 +58,7 @@ pub enum Form {
 /// Runs a CSF model: fills `state` (flag, ∇C, n̂, κ, f/ρ) for the current particle order.
 pub fn compute<K: Kernel>(
     form: Form,
-    sigma: f64,
-    threshold: f64,
+    prm: &Params,
     fluid: &Fluid,
     nb: &ChunkedLists,
     state: &mut SurfaceState,
@@ -84,7 +100,7 @@ pub fn compute<K: Kernel>(
             }
             *g = s;
             let m = s.norm();
-            if m > threshold / h[i] {
+            if m > prm.threshold / h[i] {
                 *nrm = s / m;
                 *flag = Interface::Interface;
             }
@@ -133,7 +149,7 @@ pub fn compute<K: Kernel>(
             };
             if den > 0.0 && div.is_finite() {
                 *k = -div;
-                *a = sigma * *k * grad[i] / rho[i];
+                *a = prm.sigma * *k * grad[i] / rho[i];
             }
         });
 }

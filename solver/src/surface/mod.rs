@@ -25,9 +25,9 @@ pub enum SurfaceTension {
     /// The particle-scale model of Zhang et al. 2022.
     Zhang2022(zhang2022::Params),
     /// Colour-function CSF, Morris 2000.
-    Morris2000(morris2000::Params),
+    Morris2000(csf::Params),
     /// Multi-phase CSF with reproducing divergence, Adami, Hu & Adams 2010.
-    Adami2010(adami2010::Params),
+    Adami2010(csf::Params),
 }
 
 impl SurfaceTension {

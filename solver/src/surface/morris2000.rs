@@ -3,29 +3,13 @@
 //! Int. J. Numer. Meth. Fluids 33:333-353 (his Eqs. 8, 18-20 and the kernel-sum correction of
 //! the curvature, Section 3.2). The discretisation is in [`super::csf`].
 //!
-//! Units: σ N/m; `threshold` ε dimensionless (a normal is kept where |∇C| > ε/h).
+//! Parameters: [`super::csf::Params`] (σ in N/m, the normal filter ε).
 
-use super::csf::{self, Form};
+use super::csf::{self, Form, Params};
 use super::SurfaceState;
 use crate::kernel::Kernel;
 use crate::neighbours::ChunkedLists;
 use crate::particles::Fluid;
-use serde::{Deserialize, Serialize};
-
-fn eps() -> f64 {
-    0.01
-}
-
-/// Parameters (`[physics.surface_tension]` with `model = "morris2000"`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Params {
-    /// Surface-tension coefficient σ, N/m.
-    pub sigma: f64,
-    /// ε of the normal filter |∇C| > ε/h (Morris 2000 uses 0.01).
-    #[serde(default = "eps")]
-    pub threshold: f64,
-}
 
 /// Runs the model for the current particle order.
 pub fn compute<K: Kernel>(
@@ -34,5 +18,5 @@ pub fn compute<K: Kernel>(
     nb: &ChunkedLists,
     state: &mut SurfaceState,
 ) {
-    csf::compute::<K>(Form::Morris2000, prm.sigma, prm.threshold, fluid, nb, state);
+    csf::compute::<K>(Form::Morris2000, prm, fluid, nb, state);
 }

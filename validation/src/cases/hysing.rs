@@ -4,13 +4,11 @@
 //! quantities (minimum circularity and its time, maximum rise velocity and its time, y_c at
 //! t = 3) as checks. Three resolutions make a convergence study (`hysing-tc1-convergence`).
 
-use super::{leak, set, Observer, Profile, Registered, Series};
+use super::{body, leak, set, Observer, Profile, Registered, Series};
 use crate::metrics::{interp, roundness};
 use crate::results::{CaseResult, Check, Status, ToleranceKind};
 use solver::case::Case;
-use solver::particles::V2;
 use solver::sim::Simulation;
-use solver::surface::Interface;
 
 const CASE: &str = include_str!("../../cases/hysing-tc1.toml");
 const CURVES: &str =
@@ -93,7 +91,7 @@ pub fn register() -> Vec<Registered> {
         out.push(Registered {
             name: leak(format!("hysing-tc1-{level}")),
             summary: leak(format!(
-                "Hysing et al. 2009 test case 1 rising bubble, zhang2022 model, {level} (Δx = {dx} m standard)"
+                "Hysing et al. 2009 test case 1 rising bubble, {level} (Δx = {dx} m standard)"
             )),
             file: "validation/cases/hysing-tc1.toml",
             toml: CASE,
@@ -103,21 +101,6 @@ pub fn register() -> Vec<Registered> {
         });
     }
     out
-}
-
-/// A variant of the medium level with another surface-tension model.
-pub fn with_model(model: &'static str) -> Registered {
-    Registered {
-        name: leak(format!("hysing-tc1-medium-{model}")),
-        summary: leak(format!(
-            "Hysing et al. 2009 test case 1, medium resolution, {model} surface tension"
-        )),
-        file: "validation/cases/hysing-tc1.toml",
-        toml: CASE,
-        variant: vec![set("physics.surface_tension.model", model)],
-        profile: level_profile::<1>,
-        observer: |c| Box::new(Hysing::new(c)),
-    }
 }
 
 fn level_profile<const K: usize>(p: Profile) -> Vec<(String, String)> {
@@ -160,29 +143,11 @@ impl Observer for Hysing {
     }
 
     fn sample(&mut self, sim: &Simulation) -> Vec<f64> {
-        let f = &sim.fluid;
-        let (mut c, mut v, mut area) = (V2::zeros(), 0.0, 0.0);
-        let mut boundary = Vec::new();
-        for i in 0..f.len() {
-            if f.phase[i] != self.gas {
-                continue;
-            }
-            let vol = f.mass[i] / f.rho[i];
-            c += vol * f.pos[i];
-            v += vol * f.vel[i].y;
-            area += vol;
-            if matches!(
-                sim.surface.flag.get(i),
-                Some(Interface::Interface | Interface::NoFit)
-            ) {
-                boundary.push([f.pos[i].x, f.pos[i].y]);
-            }
-        }
-        let c = c / area;
-        let round = roundness(&boundary, [c.x, c.y], area, self.dx);
+        let g = body(sim, self.gas);
+        let round = roundness(&g.boundary, [g.centre.x, g.centre.y], g.area, self.dx);
         let (t, rc, ry, rv) = &self.reference;
         let at = |r: &[f64]| interp(t, r, sim.time).unwrap_or(f64::NAN);
-        vec![round.circularity, c.y, v / area, at(rc), at(ry), at(rv)]
+        vec![round.circularity, g.centre.y, g.vy, at(rc), at(ry), at(rv)]
     }
 
     fn checks(&self, s: &Series) -> Vec<Check> {

@@ -11,7 +11,9 @@ pub mod surface;
 
 use crate::results::Check;
 use solver::case::Case;
+use solver::particles::V2;
 use solver::sim::Simulation;
+use solver::surface::Interface;
 
 /// Resolution and length of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -84,6 +86,7 @@ pub trait Observer {
 }
 
 /// A registered case.
+#[derive(Clone)]
 pub struct Registered {
     /// Name, also the output folder.
     pub name: &'static str,
@@ -114,12 +117,64 @@ impl Registered {
         o.extend(sets.iter().cloned());
         Case::from_toml_str(self.toml, self.file, &o)
     }
+
+    /// This case with another surface-tension model: named `<name>-<model>`, the model
+    /// override appended to the variant (the scorecard's columns).
+    pub fn with_model(&self, model: &str) -> Registered {
+        let mut r = self.clone();
+        r.name = leak(format!("{}-{model}", self.name));
+        r.summary = leak(format!("{}; {model} surface tension", self.summary));
+        r.variant.push(set("physics.surface_tension.model", model));
+        r
+    }
 }
 
 /// A name built at registration that lives for the whole run (the registry is built a few
 /// times per process, so this leaks a few hundred bytes at most).
 pub(crate) fn leak(s: String) -> &'static str {
     Box::leak(s.into_boxed_str())
+}
+
+/// Geometry of one phase's body: volume-weighted centroid and vertical velocity, area, the
+/// highest particle, and the boundary points (the phase's particles flagged as interface,
+/// free surface or unfitted interface by the surface-tension stage).
+pub(crate) struct Body {
+    pub centre: V2,
+    pub vy: f64,
+    pub area: f64,
+    pub top: f64,
+    pub boundary: Vec<[f64; 2]>,
+}
+
+/// The [`Body`] of `phase` now.
+pub(crate) fn body(sim: &Simulation, phase: u8) -> Body {
+    let f = &sim.fluid;
+    let (mut c, mut vy, mut a) = (V2::zeros(), 0.0, 0.0);
+    let mut top = f64::NEG_INFINITY;
+    let mut boundary = Vec::new();
+    for i in 0..f.len() {
+        if f.phase[i] != phase {
+            continue;
+        }
+        let v = f.mass[i] / f.rho[i];
+        c += v * f.pos[i];
+        vy += v * f.vel[i].y;
+        a += v;
+        top = top.max(f.pos[i].y);
+        if matches!(
+            sim.surface.flag.get(i),
+            Some(Interface::Interface | Interface::FreeSurface | Interface::NoFit)
+        ) {
+            boundary.push([f.pos[i].x, f.pos[i].y]);
+        }
+    }
+    Body {
+        centre: c / a,
+        vy: vy / a,
+        area: a,
+        top,
+        boundary,
+    }
 }
 
 /// Shorthand for an override pair.
@@ -135,45 +190,48 @@ pub fn registry() -> Vec<Registered> {
     r.extend(rising::register());
     r.extend(surface::square_bubble_levels());
     r.extend(hysing::register());
+    let bases: Vec<Registered> = SCORECARD
+        .iter()
+        .map(|(_, base)| {
+            r.iter()
+                .find(|c| c.name == *base)
+                .expect("scorecard case is registered")
+                .clone()
+        })
+        .collect();
     for m in OTHER_MODELS {
-        r.extend(surface::with_model(m));
-        r.push(hysing::with_model(m));
-        r.push(rising::with_model(m));
+        r.extend(bases.iter().map(|b| b.with_model(m)));
     }
     r
 }
+
+/// The scorecard's tests: (row label, the case that runs it with the paper's model). The
+/// square cases use Wendland C2, which the CSF models need.
+const SCORECARD: [(&str, &str); 5] = [
+    ("Laplace drop (medium)", "laplace-drop-medium"),
+    ("square drop (Wendland C2)", "square-drop-wendland-c2"),
+    ("square bubble (Wendland C2)", "square-bubble-wendland-c2"),
+    ("Hysing test case 1 (medium)", "hysing-tc1-medium"),
+    ("rising bubble, ratio 0.11", "rising-bubble-0.11"),
+];
 
 /// Surface-tension models run beside the paper's on the scorecard cases.
 pub const OTHER_MODELS: [&str; 2] = ["morris2000", "adami2010"];
 
 /// The scorecard: (test, the case each model runs it as), the paper's model first.
 pub fn scorecard() -> Vec<(&'static str, Vec<(&'static str, &'static str)>)> {
-    let row = |test: &'static str, paper: &'static str, other: fn(&str) -> String| {
-        let mut v = vec![("zhang2022", paper)];
-        v.extend(OTHER_MODELS.iter().map(|m| (*m, leak(other(m)))));
-        (test, v)
-    };
-    vec![
-        row("Laplace drop (medium)", "laplace-drop-medium", |m| {
-            format!("laplace-drop-medium-{m}")
-        }),
-        row(
-            "square drop (Wendland C2)",
-            "square-drop-wendland-c2",
-            |m| format!("square-drop-{m}"),
-        ),
-        row(
-            "square bubble (Wendland C2)",
-            "square-bubble-wendland-c2",
-            |m| format!("square-bubble-{m}"),
-        ),
-        row("Hysing test case 1 (medium)", "hysing-tc1-medium", |m| {
-            format!("hysing-tc1-medium-{m}")
-        }),
-        row("rising bubble, ratio 0.11", "rising-bubble-0.11", |m| {
-            format!("rising-bubble-0.11-{m}")
-        }),
-    ]
+    SCORECARD
+        .iter()
+        .map(|&(test, base)| {
+            let mut v = vec![("zhang2022", base)];
+            v.extend(
+                OTHER_MODELS
+                    .iter()
+                    .map(|m| (*m, leak(format!("{base}-{m}")))),
+            );
+            (test, v)
+        })
+        .collect()
 }
 
 /// A result computed from other results (a convergence study over resolutions).

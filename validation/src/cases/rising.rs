@@ -11,7 +11,7 @@
 //! not available) become checks per run and, over the density ratios, checks of a sweep
 //! (see [`sweep_a`], [`sweep_b`]).
 
-use super::{leak, set, Observer, Profile, Registered, Series};
+use super::{body, leak, set, Observer, Profile, Registered, Series};
 use crate::metrics::roundness;
 use crate::results::{CaseResult, Check, Status, ToleranceKind};
 use solver::case::Case;
@@ -59,116 +59,74 @@ pub fn name_b(ratio: f64, buoyancy: bool) -> &'static str {
 
 /// The rising-bubble cases: every ratio without explicit buoyancy, and ratio 0.11 with it.
 pub fn register() -> Vec<Registered> {
+    let a = (
+        "paper Sec. 4.1 case A: one bubble rising",
+        "validation/cases/rising-bubble.toml",
+        CASE_A,
+        name_a as fn(f64, bool) -> &'static str,
+        &RATIOS_A[..],
+    );
+    let b = (
+        "paper Sec. 4.2 case B: two bubbles rising and merging",
+        "validation/cases/bubble-pair.toml",
+        CASE_B,
+        name_b as fn(f64, bool) -> &'static str,
+        &RATIOS_B[..],
+    );
     let mut out = Vec::new();
-    let variants = |r: f64, b: bool| {
-        let mut v = vec![set("phases[1].rho0", r)];
-        if b {
-            v.push(set("physics.explicit_buoyancy", "{ liquid = \"liquid\" }"));
-        }
-        v
-    };
-    for (k, &r) in RATIOS_A.iter().enumerate() {
-        for b in [false, true] {
-            if b && k > 0 {
-                continue;
+    for (what, file, toml, name, ratios) in [a, b] {
+        for (k, &r) in ratios.iter().enumerate() {
+            for buoyancy in [false, true] {
+                if buoyancy && k > 0 {
+                    continue;
+                }
+                let mut variant = vec![set("phases[1].rho0", r)];
+                if buoyancy {
+                    variant.push(set("physics.explicit_buoyancy", "{ liquid = \"liquid\" }"));
+                }
+                out.push(Registered {
+                    name: name(r, buoyancy),
+                    summary: leak(format!(
+                        "{what}, ρ_g/ρ_f = {r}{}",
+                        if buoyancy {
+                            ", explicit buoyancy (Eq. 6) on"
+                        } else {
+                            ""
+                        }
+                    )),
+                    file,
+                    toml,
+                    variant,
+                    profile,
+                    observer: |c| Box::new(Rising::new(c)),
+                });
             }
-            out.push(Registered {
-                name: name_a(r, b),
-                summary: leak(format!(
-                    "paper Sec. 4.1 case A: one bubble rising, ρ_g/ρ_f = {r}{}",
-                    if b {
-                        ", explicit buoyancy (Eq. 6) on"
-                    } else {
-                        ""
-                    }
-                )),
-                file: "validation/cases/rising-bubble.toml",
-                toml: CASE_A,
-                variant: variants(r, b),
-                profile: profile_a,
-                observer: |c| Box::new(Rising::new(c)),
-            });
-        }
-    }
-    for (k, &r) in RATIOS_B.iter().enumerate() {
-        for b in [false, true] {
-            if b && k > 0 {
-                continue;
-            }
-            out.push(Registered {
-                name: name_b(r, b),
-                summary: leak(format!(
-                    "paper Sec. 4.2 case B: two bubbles rising and merging, ρ_g/ρ_f = {r}{}",
-                    if b {
-                        ", explicit buoyancy (Eq. 6) on"
-                    } else {
-                        ""
-                    }
-                )),
-                file: "validation/cases/bubble-pair.toml",
-                toml: CASE_B,
-                variant: variants(r, b),
-                profile: profile_b,
-                observer: |c| Box::new(Rising::new(c)),
-            });
         }
     }
     out
 }
 
-/// Case A at ratio 0.11 with another surface-tension model (for the scorecard).
-pub fn with_model(model: &'static str) -> Registered {
-    Registered {
-        name: leak(format!("rising-bubble-0.11-{model}")),
-        summary: leak(format!(
-            "paper Sec. 4.1 case A, ρ_g/ρ_f = 0.11, {model} surface tension"
-        )),
-        file: "validation/cases/rising-bubble.toml",
-        toml: CASE_A,
-        variant: vec![
-            set("phases[1].rho0", 0.11),
-            set("physics.surface_tension.model", model),
-        ],
-        profile: profile_a,
-        observer: |c| Box::new(Rising::new(c)),
-    }
-}
-
 /// quick: Δx = 0.2 m for 2 s (runs, checks mostly unreached); standard: Δx = 0.1 m, adaptive
-/// step, until the bubble reaches the top (at most the paper's 125 s); paper: Δx = 0.025 m
-/// (24,343 + 1,257 particles; the paper has 24,273 + 1,083), Δt = 5e-5 s, to the top or 125 s.
-fn profile_a(p: Profile) -> Vec<(String, String)> {
-    profile(p)
-}
-
-/// As [`profile_a`]; paper: Δx = 0.025 m (29,486 + 2,514 particles; the paper has 29,346 +
-/// 2,166).
-fn profile_b(p: Profile) -> Vec<(String, String)> {
-    profile(p)
-}
-
+/// step, until the bubble reaches the top (at most the paper's 125 s); paper: Δx = 0.025 m,
+/// Δt = 5e-5 s, to the top or 125 s (case A 24,336 + 1,264 particles, the paper 24,273 + 1,083;
+/// case B 29,472 + 2,528, the paper 29,346 + 2,166). A particle is lost once it passes the
+/// first layer of wall particles, Δx/2 beyond the wall face.
 fn profile(p: Profile) -> Vec<(String, String)> {
-    match p {
-        Profile::Quick => vec![
-            set("numerics.dx", 0.2),
-            set("health.domain_margin", 0.1),
-            set("time.end", 2.0),
-            set("time.output_interval", 0.1),
-        ],
-        Profile::Standard => vec![
-            set("numerics.dx", 0.1),
-            set("health.domain_margin", 0.05),
-            set("time.end", 125.0),
-            set("time.output_interval", 0.1),
-        ],
-        Profile::Paper => vec![
-            set("numerics.dx", 0.025),
-            set("health.domain_margin", 0.0125),
-            set("time.end", 125.0),
-            set("time.output_interval", 0.1),
-            set("time.step", "{ mode = \"fixed\", dt = 5.0e-5 }"),
-        ],
+    let (dx, end) = match p {
+        Profile::Quick => (0.2, 2.0),
+        Profile::Standard => (0.1, 125.0),
+        Profile::Paper => (0.025, 125.0),
+    };
+    let mut v = vec![
+        set("numerics.dx", dx),
+        set("health.domain_margin", 0.5 * dx),
+        set("time.end", end),
+        set("time.output_interval", 0.1),
+    ];
+    if p == Profile::Paper {
+        v.push(set("time.step", "{ mode = \"fixed\", dt = 5.0e-5 }"));
     }
+    v
 }
 
 /// A group of particles probed together.
@@ -294,26 +252,10 @@ impl Observer for Rising {
                 row.push(if d > 0.0 { a / d } else { f64::NAN });
             }
         }
-        // Gas body: volume-weighted centroid, area, circularity of its interface particles.
-        let (mut c, mut area) = (V2::zeros(), 0.0);
-        let mut boundary = Vec::new();
-        for i in 0..f.len() {
-            if f.phase[i] != self.gas {
-                continue;
-            }
-            let v = f.mass[i] / f.rho[i];
-            c += v * f.pos[i];
-            area += v;
-            if matches!(s.flag.get(i), Some(Interface::Interface | Interface::NoFit)) {
-                boundary.push([f.pos[i].x, f.pos[i].y]);
-            }
-        }
-        let c = c / area.max(f64::MIN_POSITIVE);
-        let round = roundness(&boundary, [c.x, c.y], area, self.dx);
-        let top = (0..f.len())
-            .filter(|&i| f.phase[i] == self.gas)
-            .map(|i| f.pos[i].y)
-            .fold(f64::NEG_INFINITY, f64::max);
+        // Gas body: volume-weighted centroid, area, highest particle, circularity.
+        let g = body(sim, self.gas);
+        let round = roundness(&g.boundary, [g.centre.x, g.centre.y], g.area, self.dx);
+        let (c, top, area) = (g.centre, g.top, g.area);
         row.extend([c.x, top, round.circularity, area]);
         if top >= self.lid - TOP_GAP {
             self.finished = true;
@@ -658,13 +600,22 @@ struct Summary {
     merged_at: Option<f64>,
 }
 
-/// Centred moving average over a window of `w` seconds.
+/// Centred moving average over a window of `w` seconds (`t` ascending, as a series is): the
+/// window is a contiguous run of samples, found with two pointers.
 pub fn moving_average(t: &[f64], v: &[f64], w: f64) -> Vec<f64> {
+    let (mut lo, mut hi) = (0, 0);
     (0..t.len())
         .map(|i| {
+            while lo < i && (t[lo] - t[i]).abs() > 0.5 * w {
+                lo += 1;
+            }
+            hi = hi.max(i);
+            while hi < t.len() && (t[hi] - t[i]).abs() <= 0.5 * w {
+                hi += 1;
+            }
             let (mut s, mut n) = (0.0, 0.0);
-            for j in 0..t.len() {
-                if (t[j] - t[i]).abs() <= 0.5 * w && v[j].is_finite() {
+            for j in lo..hi {
+                if v[j].is_finite() {
                     s += v[j];
                     n += 1.0;
                 }
@@ -793,12 +744,6 @@ fn summarise(s: &Series, lid: f64, pair: bool, merged_at: Option<f64>) -> Summar
     m
 }
 
-fn base_result(name: &str, inputs: &[CaseResult]) -> CaseResult {
-    let mut r = crate::convergence::combined(name, inputs);
-    r.extra = serde_json::Value::Null;
-    r
-}
-
 fn field(r: &CaseResult, k: &str) -> f64 {
     r.extra[k].as_f64().unwrap_or(f64::NAN)
 }
@@ -825,32 +770,32 @@ fn trend(id: &str, what: &str, ratios: &[f64], v: &[f64], sign: f64, source: &st
 
 /// The case-A sweep over the density ratios: the trends of claims A1, A3 and A4.
 pub fn sweep_a(name: &str, inputs: &[CaseResult]) -> CaseResult {
-    let mut out = base_result(name, inputs);
-    if let Some(bad) = unusable(inputs) {
-        out.status = Status::Error;
-        out.error = Some(bad);
-        return out;
-    }
-    let ratios: Vec<f64> = inputs.iter().map(|r| field(r, "ratio")).collect();
-    let get = |k: &str| inputs.iter().map(|r| field(r, k)).collect::<Vec<f64>>();
-    let (peak, tpeak, ttop, drop, h, power) = (
-        get("peak_gas"),
-        get("t_peak_gas"),
-        get("t_top"),
-        get("gas_density_drop"),
-        get("mean_gas_h"),
-        get("mean_gas_power"),
-    );
-    out.checks = vec![
-        trend("A1:peak_velocity_falls", "the bubble's peak rise velocity", &ratios, &peak, -1.0,
+    sweep(name, inputs, |ratios| {
+        let get = |k: &str| inputs.iter().map(|r| field(r, k)).collect::<Vec<f64>>();
+        let (peak, tpeak, ttop, drop, h, power) = (
+            get("peak_gas"),
+            get("t_peak_gas"),
+            get("t_top"),
+            get("gas_density_drop"),
+            get("mean_gas_h"),
+            get("mean_gas_power"),
+        );
+        let top_at = |r: f64| {
+            ratios
+                .iter()
+                .position(|x| (x - r).abs() < 1e-9)
+                .map_or(f64::NAN, |k| ttop[k])
+        };
+        vec![
+        trend("A1:peak_velocity_falls", "the bubble's peak rise velocity", ratios, &peak, -1.0,
             "paper Sec. 4.1.2: 'as the density ratio increases, the maximum rising speed of the bubble gently decreases'"),
-        trend("A1:time_to_peak_grows", "the time of that peak", &ratios, &tpeak, 1.0,
+        trend("A1:time_to_peak_grows", "the time of that peak", ratios, &tpeak, 1.0,
             "paper Sec. 4.1.2: 'the time to achieve the maximum rising speed [is] lengthened too'"),
         Check::new(
             "A1:top_time_0.55_over_0.22",
             "time for the highest gas particle to come within 0.25 m of the lid at ratio 0.55 / at 0.22",
             None,
-            ttop[4] / ttop[1],
+            top_at(0.55) / top_at(0.22),
             3.0,
             0.0,
             ToleranceKind::AtLeast,
@@ -858,41 +803,34 @@ pub fn sweep_a(name: &str, inputs: &[CaseResult]) -> CaseResult {
             "paper Sec. 4.1.1: the bubble at 0.55 'almost needs more than three times of the time' of the one at 0.22",
             ONE_SIDED,
         ),
-        trend("A3:density_reduction_grows", "the bubble's density reduction", &ratios, &drop, 1.0,
+        trend("A3:density_reduction_grows", "the bubble's density reduction", ratios, &drop, 1.0,
             "paper Sec. 4.1.3: 'when the density ratio becomes larger, the amount of reduction ... becomes slightly larger (from 40.7 % to 45.8 %)'"),
-        trend("A4:h_larger_for_larger_ratio", "the bubble's run-mean h", &ratios, &h, 1.0,
+        trend("A4:h_larger_for_larger_ratio", "the bubble's run-mean h", ratios, &h, 1.0,
             "paper Sec. 4.1.4: 'h̄ becomes larger when ρ_g/ρ_f is larger'"),
-        trend("A4:power_lower_for_larger_ratio", "the bubble's run-mean STF power", &ratios, &power, -1.0,
+        trend("A4:power_lower_for_larger_ratio", "the bubble's run-mean STF power", ratios, &power, -1.0,
             "paper Sec. 5: larger density differences give 'larger power of STF'"),
-    ];
-    finish(&mut out, inputs, &ratios);
-    out
+    ]
+    })
 }
 
 /// The case-B sweep: the trends of claim B2.
 pub fn sweep_b(name: &str, inputs: &[CaseResult]) -> CaseResult {
-    let mut out = base_result(name, inputs);
-    if let Some(bad) = unusable(inputs) {
-        out.status = Status::Error;
-        out.error = Some(bad);
-        return out;
-    }
-    let ratios: Vec<f64> = inputs.iter().map(|r| field(r, "ratio")).collect();
-    let peaks = |g: &str| {
-        inputs
-            .iter()
-            .map(|r| r.extra["peaks"][g].as_f64().unwrap_or(f64::NAN))
-            .collect::<Vec<f64>>()
-    };
-    let (lb, ub) = (peaks("lb"), peaks("ub"));
-    let diff: Vec<f64> = lb.iter().zip(&ub).map(|(a, b)| a - b).collect();
-    let lh: Vec<f64> = inputs.iter().map(|r| field(r, "liquid_h_mean")).collect();
-    let lh_mean = lh.iter().sum::<f64>() / lh.len() as f64;
-    let lh_spread = (lh.iter().copied().fold(f64::MIN, f64::max)
-        - lh.iter().copied().fold(f64::MAX, f64::min))
-        / lh_mean;
-    out.checks = vec![
-        trend("B2:peak_gap_shrinks", "peak('lb') − peak('ub')", &ratios, &diff, -1.0,
+    sweep(name, inputs, |ratios| {
+        let peaks = |g: &str| {
+            inputs
+                .iter()
+                .map(|r| r.extra["peaks"][g].as_f64().unwrap_or(f64::NAN))
+                .collect::<Vec<f64>>()
+        };
+        let (lb, ub) = (peaks("lb"), peaks("ub"));
+        let diff: Vec<f64> = lb.iter().zip(&ub).map(|(a, b)| a - b).collect();
+        let lh: Vec<f64> = inputs.iter().map(|r| field(r, "liquid_h_mean")).collect();
+        let lh_mean = lh.iter().sum::<f64>() / lh.len() as f64;
+        let lh_spread = (lh.iter().copied().fold(f64::MIN, f64::max)
+            - lh.iter().copied().fold(f64::MAX, f64::min))
+            / lh_mean;
+        vec![
+        trend("B2:peak_gap_shrinks", "peak('lb') − peak('ub')", ratios, &diff, -1.0,
             "paper Sec. 4.2: 65.5 vs 34.2 cm/s at 0.11, 'almost the same' (33.6 and 31.3 cm/s) at the largest ratio"),
         Check::new(
             "B2:liquid_h_independent_of_ratio",
@@ -906,19 +844,27 @@ pub fn sweep_b(name: &str, inputs: &[CaseResult]) -> CaseResult {
             "paper Sec. 4.2: the fluid's h̄ 'is almost independent of ρ_g/ρ_f'",
             TEXT,
         ),
-    ];
-    finish(&mut out, inputs, &ratios);
-    out
+    ]
+    })
 }
 
-fn unusable(inputs: &[CaseResult]) -> Option<String> {
-    inputs
+/// A sweep result over `inputs` (one run per ratio): an error if a run did not reach its
+/// end, else the checks `checks(ratios)` builds, with the runs' extras for the report.
+fn sweep(name: &str, inputs: &[CaseResult], checks: impl Fn(&[f64]) -> Vec<Check>) -> CaseResult {
+    let mut out = crate::convergence::combined(name, inputs);
+    if let Some(bad) = inputs
         .iter()
         .find(|r| r.status == Status::Diverged || r.status == Status::Error)
-        .map(|r| format!("input {} did not run to its end: no sweep", r.case))
-}
-
-fn finish(out: &mut CaseResult, inputs: &[CaseResult], ratios: &[f64]) {
+    {
+        out.status = Status::Error;
+        out.error = Some(format!(
+            "input {} did not run to its end: no sweep",
+            bad.case
+        ));
+        return out;
+    }
+    let ratios: Vec<f64> = inputs.iter().map(|r| field(r, "ratio")).collect();
+    out.checks = checks(&ratios);
     out.status = if out.checks.iter().all(|c| c.pass) {
         Status::Pass
     } else {
@@ -929,6 +875,7 @@ fn finish(out: &mut CaseResult, inputs: &[CaseResult], ratios: &[f64]) {
         "inputs": inputs.iter().map(|r| r.case.clone()).collect::<Vec<_>>(),
         "runs": inputs.iter().map(|r| r.extra.clone()).collect::<Vec<_>>(),
     });
+    out
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! Surface-tension cases: static Laplace drops (two-phase and free surface, three
 //! resolutions), the paper's square drop (Table 1) and square bubble (Table 2).
 
-use super::{leak, set, Observer, Profile, Registered, Series};
+use super::{body, leak, set, Observer, Profile, Registered, Series};
 use crate::metrics::roundness;
 use crate::results::{Check, ToleranceKind};
 use solver::case::Case;
@@ -148,48 +148,6 @@ pub fn square_bubble_levels() -> Vec<Registered> {
         .collect()
 }
 
-/// The medium Laplace drop, the square drop and the square bubble (both with Wendland C2:
-/// the CSF models refuse the singular paper kernel) with another surface-tension model.
-pub fn with_model(model: &'static str) -> Vec<Registered> {
-    let m = set("physics.surface_tension.model", model);
-    let w = set("numerics.kernel", "wendland_c2");
-    vec![
-        Registered {
-            name: leak(format!("laplace-drop-medium-{model}")),
-            summary: leak(format!(
-                "static two-phase drop, medium resolution, {model} surface tension"
-            )),
-            file: "validation/cases/laplace-drop.toml",
-            toml: LAPLACE,
-            variant: vec![m.clone()],
-            profile: laplace_level::<1>,
-            observer: |c| Box::new(Laplace::new(c, 0)),
-        },
-        Registered {
-            name: leak(format!("square-drop-{model}")),
-            summary: leak(format!(
-                "paper Table 1 square free-surface drop, Wendland C2, {model} surface tension"
-            )),
-            file: "validation/cases/square-drop.toml",
-            toml: SQUARE_DROP,
-            variant: vec![m.clone(), w.clone()],
-            profile: square_drop_profile,
-            observer: |c| Box::new(Relaxation::new(c, 0, false)),
-        },
-        Registered {
-            name: leak(format!("square-bubble-{model}")),
-            summary: leak(format!(
-                "paper Table 2 square bubble in liquid, Wendland C2, {model} surface tension"
-            )),
-            file: "validation/cases/square-bubble.toml",
-            toml: SQUARE_BUBBLE,
-            variant: vec![m, w],
-            profile: square_bubble_profile,
-            observer: |c| Box::new(Relaxation::new(c, 1, true)),
-        },
-    ]
-}
-
 fn laplace_level<const K: usize>(p: Profile) -> Vec<(String, String)> {
     let (_, quick, standard) = LAPLACE_LEVELS[K];
     let dx = if p == Profile::Quick { quick } else { standard };
@@ -219,38 +177,6 @@ fn square_bubble_profile(p: Profile) -> Vec<(String, String)> {
         Profile::Quick => vec![set("numerics.dx", 0.1), set("time.end", 0.5), adaptive],
         Profile::Standard => vec![set("numerics.dx", 0.05), set("time.end", 3.0), adaptive],
         Profile::Paper => vec![],
-    }
-}
-
-/// Geometry of one phase's body: centroid, area, boundary points.
-struct Body {
-    centre: V2,
-    area: f64,
-    boundary: Vec<[f64; 2]>,
-}
-
-fn body(sim: &Simulation, phase: u8) -> Body {
-    let f = &sim.fluid;
-    let (mut c, mut a) = (V2::zeros(), 0.0);
-    let mut boundary = Vec::new();
-    for i in 0..f.len() {
-        if f.phase[i] != phase {
-            continue;
-        }
-        let v = f.mass[i] / f.rho[i];
-        c += v * f.pos[i];
-        a += v;
-        if matches!(
-            sim.surface.flag.get(i),
-            Some(Interface::Interface | Interface::FreeSurface | Interface::NoFit)
-        ) {
-            boundary.push([f.pos[i].x, f.pos[i].y]);
-        }
-    }
-    Body {
-        centre: c / a,
-        area: a,
-        boundary,
     }
 }
 
