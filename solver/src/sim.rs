@@ -40,6 +40,7 @@ use crate::setup;
 use crate::surface::{zhang2022, Interface, SurfaceState, SurfaceTension};
 use crate::timestep::{DtLimits, Governing, StateExtremes};
 use rayon::prelude::*;
+use std::time::Instant;
 
 /// Per-phase constants used in the inner loops.
 #[derive(Debug, Clone, Copy)]
@@ -59,6 +60,45 @@ pub struct StepInfo {
     pub limits: DtLimits,
     /// Fluid-fluid neighbour pairs (directed) this step.
     pub pairs: usize,
+}
+
+/// Wall-clock seconds spent in each stage of the scheme since the simulation was built (or
+/// since [`Simulation::reset_stage_seconds`]); the bench command prints them.
+#[derive(Debug, Clone, Copy, Default, serde::Serialize)]
+pub struct StageSeconds {
+    /// Time-step limits and the health check.
+    pub limits_and_health: f64,
+    /// Integrator updates of x, v, ρ.
+    pub integrate: f64,
+    /// Smoothing length, cell sort and permutation of the columns.
+    pub sort: f64,
+    /// Fluid-fluid and fluid-wall neighbour lists.
+    pub neighbours: f64,
+    /// EOS and wall extrapolation.
+    pub eos_and_walls: f64,
+    /// The surface-tension model.
+    pub surface_tension: f64,
+    /// The strain-rate pass of Eq. 5.
+    pub strain_rate: f64,
+    /// The force pass (continuity and momentum).
+    pub forces: f64,
+}
+
+impl StageSeconds {
+    /// The stages of [`Simulation::compute_derivatives`], summed.
+    pub fn derivatives(&self) -> f64 {
+        self.sort
+            + self.neighbours
+            + self.eos_and_walls
+            + self.surface_tension
+            + self.strain_rate
+            + self.forces
+    }
+
+    /// Every stage, summed.
+    pub fn total(&self) -> f64 {
+        self.derivatives() + self.limits_and_health + self.integrate
+    }
 }
 
 /// A running simulation.
@@ -100,6 +140,9 @@ pub struct Simulation {
     keys: Vec<u32>,
     perm: Vec<u32>,
     scratch: PermuteScratch,
+    stage: StageSeconds,
+    /// The cell side the fluid grid was last built for (2 h_max), m.
+    search_cell: f64,
 }
 
 impl Simulation {
@@ -160,6 +203,8 @@ impl Simulation {
             keys: Vec::new(),
             perm: Vec::new(),
             scratch: PermuteScratch::default(),
+            stage: StageSeconds::default(),
+            search_cell: 0.0,
         };
         let nw = sim.walls.len();
         sim.walls.rho = vec![0.0; nw * sim.phases.len()];
@@ -182,14 +227,22 @@ impl Simulation {
 
     /// Advances one step.
     pub fn step(&mut self) -> Result<StepInfo, Diverged> {
+        let t0 = Instant::now();
         let limits = self.choose_dt()?;
+        self.stage.limits_and_health += t0.elapsed().as_secs_f64();
+        let (t0, before) = (Instant::now(), self.stage.derivatives());
         match self.case.numerics.integrator {
             Integrator::Verlet => self.verlet_step(limits.dt),
             Integrator::Symplectic => self.symplectic_step(limits.dt),
         }
+        // What the integrator's own loops took: the step less its derivative stages.
+        self.stage.integrate += t0.elapsed().as_secs_f64() - (self.stage.derivatives() - before);
         self.last_dt = limits.dt;
         self.last_limits = limits;
-        self.check_health()?;
+        let t0 = Instant::now();
+        let health = self.check_health();
+        self.stage.limits_and_health += t0.elapsed().as_secs_f64();
+        health?;
         Ok(StepInfo {
             limits,
             pairs: self.nb_fluid.pairs(),
@@ -420,17 +473,42 @@ impl Simulation {
     /// velocities and densities: the body of stage 4 of the scheme.
     pub fn compute_derivatives(&mut self) {
         let kernel = self.case.numerics.kernel;
+        let mut clock = Instant::now();
+        let mut lap = |slot: &mut f64| {
+            let now = Instant::now();
+            *slot += (now - clock).as_secs_f64();
+            clock = now;
+        };
+        let mut st = self.stage;
         self.update_smoothing_length();
-        self.sort_and_search();
+        self.sort();
+        lap(&mut st.sort);
+        self.search();
+        lap(&mut st.neighbours);
         self.update_pressure();
         crate::with_kernel!(kernel, K => {
             self.extrapolate_walls::<K>();
+            lap(&mut st.eos_and_walls);
             self.surface_tension::<K>();
+            lap(&mut st.surface_tension);
             if self.case.numerics.viscosity == Viscosity::Zhang2022 {
                 self.strain_rate::<K>();
             }
+            lap(&mut st.strain_rate);
             self.forces::<K>();
+            lap(&mut st.forces);
         });
+        self.stage = st;
+    }
+
+    /// Seconds spent in each stage so far.
+    pub fn stage_seconds(&self) -> StageSeconds {
+        self.stage
+    }
+
+    /// Restarts the stage clocks (e.g. after warm-up steps).
+    pub fn reset_stage_seconds(&mut self) {
+        self.stage = StageSeconds::default();
     }
 
     fn update_smoothing_length(&mut self) {
@@ -447,7 +525,7 @@ impl Simulation {
         }
     }
 
-    fn sort_and_search(&mut self) {
+    fn sort(&mut self) {
         let hmax = self
             .fluid
             .h
@@ -456,10 +534,15 @@ impl Simulation {
             .reduce(|| 0.0, f64::max)
             .max(1e-300);
         let cell = 2.0 * hmax;
+        self.search_cell = cell;
         self.grid.reshape(self.grid_lo, self.grid_hi, cell);
         self.grid
             .sort(&self.fluid.pos, &mut self.keys, &mut self.perm);
         self.fluid.permute(&self.perm, &mut self.scratch);
+    }
+
+    fn search(&mut self) {
+        let cell = self.search_cell;
         grid_neighbours(
             &self.grid,
             &self.fluid.pos,

@@ -280,18 +280,19 @@ fn bench(a: BenchArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let mut run = |steps: u64| -> Result<f64, String> {
+    let run = |sim: &mut solver::sim::Simulation, steps: u64| -> Result<f64, String> {
         let t0 = std::time::Instant::now();
         for _ in 0..steps {
             sim.step().map_err(|e| e.to_string())?;
         }
         Ok(t0.elapsed().as_secs_f64())
     };
-    if let Err(e) = run(10) {
+    if let Err(e) = run(&mut sim, 10) {
         eprintln!("error: warm-up: {e}");
         return ExitCode::from(2);
     }
-    let seconds = match run(a.steps) {
+    sim.reset_stage_seconds();
+    let seconds = match run(&mut sim, a.steps) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");
@@ -310,6 +311,7 @@ fn bench(a: BenchArgs) -> ExitCode {
         "force_passes_per_step": sim.force_passes_per_step(),
         "kernel": case.numerics.kernel.name(),
         "dx": case.numerics.dx,
+        "stage_seconds": sim.stage_seconds(),
     });
     println!("{out}");
     ExitCode::SUCCESS
