@@ -54,6 +54,16 @@ impl Tait {
             .sqrt()
     }
 
+    /// Pressure and sound speed at density `rho` with one power instead of two:
+    /// c² = γ p_r (ρ/ρ0)^γ / ρ. Agrees with [`Tait::pressure`] exactly and with
+    /// [`Tait::sound_speed`] to rounding.
+    #[inline(always)]
+    pub fn pressure_and_sound_speed(&self, rho: f64) -> (f64, f64) {
+        let s = (rho / self.rho0).powf(self.gamma);
+        let p = self.p_r * (s - 1.0) + self.p0;
+        (p, (self.gamma * self.p_r * s / rho).max(0.0).sqrt())
+    }
+
     /// Pressure at depth `d` below a free surface where p = p0, for a column of this fluid
     /// under gravity `g` (m/s², magnitude), integrating dp/dz = −ρ(p) g exactly:
     /// with P = (p − p0)/p_r + 1, P(d) = (1 + (1 − 1/γ) ρ0 g d / p_r)^(γ/(γ−1)).
@@ -102,6 +112,27 @@ mod tests {
         let dp = (t.pressure(rho + e) - t.pressure(rho - e)) / (2.0 * e);
         assert!((t.sound_speed(rho).powi(2) - dp).abs() < 1e-6 * dp);
         assert!((t.sound_speed(1000.0) - 20.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn pressure_and_sound_speed_agree_with_the_separate_forms() {
+        for t in [
+            water(),
+            Tait {
+                rho0: 1.0,
+                p_r: 1.0,
+                gamma: 7.0,
+                p0: 3.92,
+            },
+        ] {
+            for x in [0.3, 0.9, 0.999, 1.0, 1.0001, 1.05, 2.0] {
+                let rho = x * t.rho0;
+                let (p, c) = t.pressure_and_sound_speed(rho);
+                assert_eq!(p, t.pressure(rho));
+                let c1 = t.sound_speed(rho);
+                assert!((c - c1).abs() <= 1e-14 * c1, "{rho}: {c} vs {c1}");
+            }
+        }
     }
 
     #[test]

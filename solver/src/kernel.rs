@@ -51,6 +51,33 @@ pub trait Kernel: Copy + Send + Sync + 'static {
             0.0
         }
     }
+    /// The constants of the kernel at smoothing length `h`, for [`Kernel::grad_factor_at`].
+    #[inline(always)]
+    fn scale(h: f64) -> Scale {
+        Scale {
+            h,
+            inv_h: 1.0 / h,
+            grad_norm: 0.0,
+        }
+    }
+    /// `grad_factor(r, s.h)` from precomputed constants: the pair loops call it with the
+    /// [`Scale`] of particle i, so that the common case (all h equal) divides nothing. It agrees
+    /// with [`Kernel::grad_factor`] to rounding (the property tests bound the difference).
+    #[inline(always)]
+    fn grad_factor_at(r: f64, s: &Scale) -> f64 {
+        Self::grad_factor(r, s.h)
+    }
+}
+
+/// A kernel's constants at one smoothing length (see [`Kernel::scale`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Scale {
+    /// Smoothing length h, m.
+    pub h: f64,
+    /// 1/h, 1/m.
+    pub inv_h: f64,
+    /// The normalisation of `grad_factor` at h, kernel-specific (1/m⁴); zero where unused.
+    pub grad_norm: f64,
 }
 
 /// The paper's "combined" kernel, Zhang et al. 2022, Eq. 9, with α_D of Eq. 10.
@@ -153,6 +180,23 @@ impl Kernel for WendlandC2 {
         let s = 7.0 / (4.0 * PI * h * h * h);
         let t = 1.0 - 0.5 * q;
         -5.0 * s * t * t * t / h
+    }
+    #[inline(always)]
+    fn scale(h: f64) -> Scale {
+        Scale {
+            h,
+            inv_h: 1.0 / h,
+            grad_norm: -35.0 / (4.0 * PI * h * h * h * h),
+        }
+    }
+    #[inline(always)]
+    fn grad_factor_at(r: f64, s: &Scale) -> f64 {
+        let q = r * s.inv_h;
+        if q >= 2.0 {
+            return 0.0;
+        }
+        let t = 1.0 - 0.5 * q;
+        s.grad_norm * t * t * t
     }
 }
 
@@ -341,6 +385,28 @@ mod tests {
                 "{}",
                 kind.name()
             );
+        }
+    }
+
+    #[test]
+    fn grad_factor_at_agrees_with_grad_factor() {
+        for kind in KernelKind::ALL {
+            for h in [0.0013, 0.37, 2.5] {
+                crate::with_kernel!(kind, K => {
+                    let s = K::scale(h);
+                    // Relative to the value, and to the kernel's scale near q = 2, where
+                    // (1 − q/2)³ magnifies the rounding of q.
+                    let scale = K::grad_factor(h, h).abs();
+                    for k in 0..=2200 {
+                        let r = h * k as f64 * 1e-3;
+                        let (a, b) = (K::grad_factor(r, h), K::grad_factor_at(r, &s));
+                        assert!(
+                            (a - b).abs() <= 1e-13 * (a.abs() + scale),
+                            "{kind:?} h {h} r {r}: {a} vs {b}"
+                        );
+                    }
+                });
+            }
         }
     }
 

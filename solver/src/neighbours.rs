@@ -147,11 +147,12 @@ impl CellGrid {
     }
 }
 
-/// One chunk's neighbour lists in compressed-row form.
+/// One chunk's neighbour lists in compressed-row form, with an optional value per pair.
 #[derive(Debug, Clone, Default)]
 pub struct Csr {
     offsets: Vec<u32>,
     idx: Vec<u32>,
+    val: Vec<f64>,
 }
 
 /// Neighbour lists for `n` particles, stored in fixed chunks of [`CHUNK`] particles.
@@ -176,9 +177,43 @@ impl ChunkedLists {
             .for_each(|(c, csr)| {
                 csr.offsets.clear();
                 csr.idx.clear();
+                csr.val.clear();
                 csr.offsets.push(0);
                 for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
                     fill(i, &mut csr.idx);
+                    csr.offsets.push(csr.idx.len() as u32);
+                }
+            });
+    }
+
+    /// Rebuilds the lists with one value per pair and one output per particle:
+    /// `fill(i, out_i, idx, val)` appends the neighbours of particle i to `idx` and as many
+    /// values to `val`, and may write `out_i` (`out` has one entry per particle). Chunked like
+    /// [`ChunkedLists::build`], so the result does not depend on the number of threads.
+    pub fn build_with<T: Send>(
+        &mut self,
+        n: usize,
+        out: &mut [T],
+        fill: impl Fn(usize, &mut T, &mut Vec<u32>, &mut Vec<f64>) + Sync,
+    ) {
+        assert_eq!(out.len(), n, "one output per particle");
+        self.n = n;
+        let nchunks = n.div_ceil(CHUNK);
+        if self.chunks.len() < nchunks {
+            self.chunks.resize_with(nchunks, Csr::default);
+        }
+        self.chunks[..nchunks]
+            .par_iter_mut()
+            .zip(out.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(|(c, (csr, out))| {
+                csr.offsets.clear();
+                csr.idx.clear();
+                csr.val.clear();
+                csr.offsets.push(0);
+                for (l, o) in out.iter_mut().enumerate() {
+                    fill(c * CHUNK + l, o, &mut csr.idx, &mut csr.val);
+                    debug_assert_eq!(csr.idx.len(), csr.val.len(), "one value per pair");
                     csr.offsets.push(csr.idx.len() as u32);
                 }
             });
@@ -190,6 +225,16 @@ impl ChunkedLists {
         let csr = &self.chunks[i / CHUNK];
         let l = i % CHUNK;
         &csr.idx[csr.offsets[l] as usize..csr.offsets[l + 1] as usize]
+    }
+
+    /// Neighbours of particle i and their values (lists built by
+    /// [`ChunkedLists::build_with`]; empty values otherwise).
+    #[inline(always)]
+    pub fn get_with(&self, i: usize) -> (&[u32], &[f64]) {
+        let csr = &self.chunks[i / CHUNK];
+        let l = i % CHUNK;
+        let r = csr.offsets[l] as usize..csr.offsets[l + 1] as usize;
+        (&csr.idx[r.clone()], csr.val.get(r).unwrap_or(&[]))
     }
 
     /// Number of particles the lists were built for.

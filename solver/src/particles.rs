@@ -66,16 +66,16 @@ impl Fluid {
     /// the start of every evaluation, and each of them is recomputed for every particle
     /// after it (EOS, strain rate, forces), so their old order is never read.
     pub fn permute(&mut self, perm: &[u32], scratch: &mut PermuteScratch) {
-        permute_col(&mut self.id, perm, &mut scratch.u32s);
-        permute_col(&mut self.phase, perm, &mut scratch.u8s);
-        permute_col(&mut self.block, perm, &mut scratch.u16s);
-        permute_col(&mut self.pos, perm, &mut scratch.v2s);
-        permute_col(&mut self.vel, perm, &mut scratch.v2s);
-        permute_col(&mut self.rho, perm, &mut scratch.f64s);
-        permute_col(&mut self.mass, perm, &mut scratch.f64s);
-        permute_col(&mut self.h, perm, &mut scratch.f64s);
-        permute_col(&mut self.vel_prev, perm, &mut scratch.v2s);
-        permute_col(&mut self.rho_prev, perm, &mut scratch.f64s);
+        permute_col(&mut self.id, perm, &mut scratch.id);
+        permute_col(&mut self.phase, perm, &mut scratch.phase);
+        permute_col(&mut self.block, perm, &mut scratch.block);
+        permute_col(&mut self.pos, perm, &mut scratch.pos);
+        permute_col(&mut self.vel, perm, &mut scratch.vel);
+        permute_col(&mut self.rho, perm, &mut scratch.rho);
+        permute_col(&mut self.mass, perm, &mut scratch.mass);
+        permute_col(&mut self.h, perm, &mut scratch.h);
+        permute_col(&mut self.vel_prev, perm, &mut scratch.vel_prev);
+        permute_col(&mut self.rho_prev, perm, &mut scratch.rho_prev);
     }
 
     /// Total linear momentum Σ m v, kg m/s.
@@ -99,24 +99,30 @@ impl Fluid {
 /// Reused buffers for [`Fluid::permute`], so a step allocates nothing.
 #[derive(Debug, Clone, Default)]
 pub struct PermuteScratch {
-    u32s: Vec<u32>,
-    u8s: Vec<u8>,
-    u16s: Vec<u16>,
-    v2s: Vec<V2>,
-    f64s: Vec<f64>,
+    id: Vec<u32>,
+    phase: Vec<u8>,
+    block: Vec<u16>,
+    pos: Vec<V2>,
+    vel: Vec<V2>,
+    rho: Vec<f64>,
+    mass: Vec<f64>,
+    h: Vec<f64>,
+    vel_prev: Vec<V2>,
+    rho_prev: Vec<f64>,
 }
 
-fn permute_col<T: Copy + Send + Sync>(col: &mut Vec<T>, perm: &[u32], tmp: &mut Vec<T>) {
+/// Gathers `col` into `tmp` in the new order, then swaps the two buffers (no copy back).
+fn permute_col<T: Copy + Send + Sync + Default>(col: &mut Vec<T>, perm: &[u32], tmp: &mut Vec<T>) {
     if col.is_empty() {
         return;
     }
-    tmp.clear();
-    tmp.extend_from_slice(col);
-    let src: &[T] = tmp;
-    col.par_iter_mut()
+    tmp.resize(col.len(), T::default());
+    let src: &[T] = col;
+    tmp.par_iter_mut()
         .zip(perm.par_iter())
         .with_min_len(4096)
         .for_each(|(dst, &k)| *dst = src[k as usize]);
+    std::mem::swap(col, tmp);
 }
 
 /// Wall (dummy) particles of Adami, Hu & Adams 2012. Positions are fixed; pressure and ghost

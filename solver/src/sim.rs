@@ -33,9 +33,9 @@
 use crate::case::{Case, Integrator, PressureForm, SmoothingLength, StepControl, Viscosity};
 use crate::eos::Tait;
 use crate::error::{CaseError, Diverged, DivergenceReason};
-use crate::kernel::{Kernel, KernelKind};
-use crate::neighbours::{grid_neighbours, CellGrid, ChunkedLists};
-use crate::particles::{Fluid, PermuteScratch, Walls, V2};
+use crate::kernel::{Kernel, KernelKind, Scale};
+use crate::neighbours::{CellGrid, ChunkedLists};
+use crate::particles::{Fluid, PermuteScratch, Sym2, Walls, V2};
 use crate::setup;
 use crate::surface::{zhang2022, Interface, SurfaceState, SurfaceTension};
 use crate::timestep::{DtLimits, Governing, StateExtremes};
@@ -101,6 +101,116 @@ impl StageSeconds {
     }
 }
 
+/// ∇W factor of the pair (i, j) at h_ij = (h_i + h_j)/2, from the [`Scale`] of i when h_j = h_i
+/// (the usual case: then h_ij = h_i exactly and nothing is divided).
+#[inline(always)]
+fn pair_grad_factor<K: Kernel>(r: f64, si: &Scale, hj: f64) -> f64 {
+    if hj == si.h {
+        K::grad_factor_at(r, si)
+    } else {
+        K::grad_factor(r, 0.5 * (si.h + hj))
+    }
+}
+
+/// The fluid columns and constants the force pass reads for a neighbour j.
+struct PairCols<'a> {
+    pos: &'a [V2],
+    vel: &'a [V2],
+    rho: &'a [f64],
+    mass: &'a [f64],
+    vol: &'a [f64],
+    h: &'a [f64],
+    p: &'a [f64],
+    p_rho2: &'a [f64],
+    c: &'a [f64],
+    tau: &'a [Sym2],
+    phase: &'a [u8],
+    phases: &'a [PhaseConsts],
+    alpha: f64,
+    g: V2,
+}
+
+/// What the force pass knows of particle i.
+struct PairSelf {
+    x: V2,
+    v: V2,
+    rho: f64,
+    h: f64,
+    p: f64,
+    p_rho2: f64,
+    c: f64,
+    tau: Sym2,
+    mu: f64,
+    phase: u8,
+    inv_m: f64,
+    inv_rho: f64,
+    vol2: f64,
+    hydro_k: f64,
+}
+
+/// The fluid-fluid part of the force pass for one particle: (a_i, Σ V_j v_ij·∇W_ij, and the
+/// density-diffusion sum), with the Hu & Adams pressure term when `HU` (else the paper's
+/// p/ρ² form) and the Eq. 5 viscous stress when `ZV` (else Morris et al. 1997); Monaghan's
+/// artificial viscosity and the δ-SPH term of Fourtakas et al. 2019 are always summed (they
+/// vanish with α = 0 and δ = 0). Monomorphic in the two choices, so the pair loop has no
+/// branch but the approaching-pair test, and that one is a `min`.
+#[inline(always)]
+fn fluid_pairs<const HU: bool, const ZV: bool>(
+    c: &PairCols,
+    me: &PairSelf,
+    nbl: &[u32],
+    fws: &[f64],
+) -> (V2, f64, f64) {
+    let (mut ax, mut ay, mut d, mut f) = (0.0, 0.0, 0.0, 0.0);
+    for (&j, &fw) in nbl.iter().zip(fws) {
+        let j = j as usize;
+        let (xj, vj_vel) = (c.pos[j], c.vel[j]);
+        let (rx, ry) = (me.x.x - xj.x, me.x.y - xj.y);
+        let r2 = rx * rx + ry * ry;
+        let hij = 0.5 * (me.h + c.h[j]);
+        let (gx, gy) = (rx * fw, ry * fw);
+        let (vx, vy) = (me.v.x - vj_vel.x, me.v.y - vj_vel.y);
+        let (rhoj, mj, vj) = (c.rho[j], c.mass[j], c.vol[j]);
+        // One division per pair: 1/((r² + 0.01 h²)(ρ_i + ρ_j)) gives both reciprocals.
+        let (den, rho_sum) = (r2 + 0.01 * hij * hij, me.rho + rhoj);
+        let inv_both = 1.0 / (den * rho_sum);
+        let (inv_den, inv_rho_sum) = (rho_sum * inv_both, den * inv_both);
+        d += vj * (vx * gx + vy * gy);
+        // Terms along ∇W: pressure and Monaghan's Π_ij (approaching pairs only).
+        let mut along = if HU {
+            let pij = (rhoj * me.p + me.rho * c.p[j]) * inv_rho_sum;
+            (me.vol2 + vj * vj) * pij * me.inv_m
+        } else {
+            mj * (me.p_rho2 + c.p_rho2[j])
+        };
+        let vr = (vx * rx + vy * ry).min(0.0);
+        let pi_ij = -c.alpha * (me.c + c.c[j]) * (hij * vr * inv_den) * inv_rho_sum;
+        along += mj * pi_ij;
+        ax -= along * gx;
+        ay -= along * gy;
+        let phj = c.phase[j];
+        if ZV {
+            let tj = c.tau[j];
+            let (s0, s1, s2) = (me.tau[0] + tj[0], me.tau[1] + tj[1], me.tau[2] + tj[2]);
+            ax += mj * (s0 * gx + s1 * gy);
+            ay += mj * (s1 * gx + s2 * gy);
+        } else {
+            // (μ_i + μ_j)/(ρ_i ρ_j) m_j = (μ_i + μ_j) V_j/ρ_i.
+            let muj = c.phases[phj as usize].mu;
+            let kv = (me.mu + muj) * me.inv_rho * vj * (r2 * fw) * inv_den;
+            ax += kv * vx;
+            ay += kv * vy;
+        }
+        if phj == me.phase {
+            // Hydrostatic part of ρ_j − ρ_i, linearised (Fourtakas et al. 2019): ρ0 g·(x_j −
+            // x_i)/c0², removed so diffusion leaves hydrostatics alone; same phase only.
+            let rho_h = me.hydro_k * (c.g.x * -rx + c.g.y * -ry);
+            f += vj * 2.0 * (rhoj - me.rho - rho_h) * (-r2 * fw) * inv_den;
+        }
+    }
+    (V2::new(ax, ay), d, f)
+}
+
 /// A running simulation.
 #[derive(Debug, Clone)]
 pub struct Simulation {
@@ -122,6 +232,12 @@ pub struct Simulation {
     pub last_dt: f64,
     /// Sound speed of each fluid particle this step, m/s (derived from ρ).
     pub sound_speed: Vec<f64>,
+    /// Volume m/ρ of each fluid particle this step, m² (derived, read by the neighbour passes).
+    vol: Vec<f64>,
+    /// p/ρ² of each fluid particle this step (derived, for the paper's pressure term).
+    p_rho2: Vec<f64>,
+    /// μ ε̇/ρ² of each fluid particle (the Eq. 5 stress over ρ², from the strain-rate pass).
+    tau: Vec<Sym2>,
     /// Interface flags, curvature, normals and surface-tension accelerations of this step.
     pub surface: SurfaceState,
     surface_scratch: zhang2022::Scratch,
@@ -143,6 +259,8 @@ pub struct Simulation {
     stage: StageSeconds,
     /// The cell side the fluid grid was last built for (2 h_max), m.
     search_cell: f64,
+    /// Whether all fluid particles share one fixed h (and which), once known.
+    h_uniform: Option<Option<f64>>,
 }
 
 impl Simulation {
@@ -185,6 +303,9 @@ impl Simulation {
             last_limits: DtLimits::default(),
             last_dt: 0.0,
             sound_speed: Vec::new(),
+            vol: Vec::new(),
+            p_rho2: Vec::new(),
+            tau: Vec::new(),
             surface: SurfaceState::default(),
             surface_scratch: zhang2022::Scratch::default(),
             div_full: crate::with_kernel!(case.numerics.kernel, K => {
@@ -205,6 +326,7 @@ impl Simulation {
             scratch: PermuteScratch::default(),
             stage: StageSeconds::default(),
             search_cell: 0.0,
+            h_uniform: None,
         };
         let nw = sim.walls.len();
         sim.walls.rho = vec![0.0; nw * sim.phases.len()];
@@ -483,16 +605,17 @@ impl Simulation {
         self.update_smoothing_length();
         self.sort();
         lap(&mut st.sort);
-        self.search();
-        lap(&mut st.neighbours);
         self.update_pressure();
+        lap(&mut st.eos_and_walls);
         crate::with_kernel!(kernel, K => {
+            self.search::<K>();
+            lap(&mut st.neighbours);
             self.extrapolate_walls::<K>();
             lap(&mut st.eos_and_walls);
             self.surface_tension::<K>();
             lap(&mut st.surface_tension);
             if self.case.numerics.viscosity == Viscosity::Zhang2022 {
-                self.strain_rate::<K>();
+                self.strain_rate_walls::<K>();
             }
             lap(&mut st.strain_rate);
             self.forces::<K>();
@@ -541,14 +664,82 @@ impl Simulation {
         self.fluid.permute(&self.perm, &mut self.scratch);
     }
 
-    fn search(&mut self) {
+    /// The smoothing length when every fluid particle has the same one (checked once: a fixed
+    /// h never changes).
+    fn h_uniform(&mut self) -> Option<f64> {
+        if let SmoothingLength::Variable = self.case.numerics.smoothing_length {
+            return None;
+        }
+        *self.h_uniform.get_or_insert_with(|| {
+            let h = &self.fluid.h;
+            let h0 = *h.first()?;
+            h.par_iter().all(|&x| x == h0).then_some(h0)
+        })
+    }
+
+    /// Fluid-fluid lists with ∇W_ij/r_ij stored per pair, and, with the Eq. 5 viscosity, the
+    /// fluid part of the strain rate summed in the same pass (the wall part is added by
+    /// [`Simulation::strain_rate_walls`] once the ghost velocities are known); then the
+    /// fluid-wall and wall-fluid lists.
+    fn search<K: Kernel>(&mut self) {
         let cell = self.search_cell;
-        grid_neighbours(
-            &self.grid,
-            &self.fluid.pos,
-            &self.fluid.h,
-            &mut self.nb_fluid,
-        );
+        let with_strain = self.case.numerics.viscosity == Viscosity::Zhang2022;
+        let h_uniform = self.h_uniform();
+        {
+            let grid = &self.grid;
+            let vol = &self.vol;
+            let Fluid {
+                pos,
+                vel,
+                h,
+                strain,
+                ..
+            } = &mut self.fluid;
+            let (pos, vel, h) = (&*pos, &*vel, &*h);
+            self.nb_fluid
+                .build_with(pos.len(), strain, |i, e, idx, val| {
+                    let (xi, vi, hi) = (pos[i], vel[i], h[i]);
+                    let si = K::scale(hi);
+                    // With one h for all (the usual case) the support test needs no load of h_j.
+                    let uniform = h_uniform == Some(hi);
+                    let s2 = 4.0 * hi * hi;
+                    let (mut axx, mut axy, mut ayx, mut ayy) = (0.0, 0.0, 0.0, 0.0);
+                    grid.for_each_candidate_range(xi, |range| {
+                        for j in range {
+                            let rij = xi - pos[j];
+                            let r2 = rij.norm_squared();
+                            let inside = if uniform {
+                                r2 <= s2
+                            } else {
+                                let s = hi + h[j]; // 2 h_ij
+                                r2 <= s * s
+                            };
+                            if !inside || j == i {
+                                continue;
+                            }
+                            let fw = pair_grad_factor::<K>(r2.sqrt(), &si, h[j]);
+                            idx.push(j as u32);
+                            val.push(fw);
+                            if with_strain {
+                                // Σ_j V_j (v_j − v_i) ⊗ ∇W_ij; Eq. 5 is formed from it below.
+                                let g = (vol[j] * fw) * rij;
+                                let v = vel[j] - vi;
+                                axx += v.x * g.x;
+                                axy += v.x * g.y;
+                                ayx += v.y * g.x;
+                                ayy += v.y * g.y;
+                            }
+                        }
+                    });
+                    let d = axx + ayy;
+                    let (exx, exy, eyy) = (
+                        2.0 * axx - (2.0 / 3.0) * d,
+                        axy + ayx,
+                        2.0 * ayy - (2.0 / 3.0) * d,
+                    );
+                    *e = [exx, exy, eyy];
+                });
+        }
         if self.walls.is_empty() {
             self.nb_wall.build(self.fluid.len(), |_, _| {});
             return;
@@ -586,16 +777,29 @@ impl Simulation {
 
     fn update_pressure(&mut self) {
         let phases = &self.phases;
-        let Fluid { p, rho, phase, .. } = &mut self.fluid;
-        self.sound_speed.resize(rho.len(), 0.0);
+        let Fluid {
+            p,
+            rho,
+            mass,
+            phase,
+            ..
+        } = &mut self.fluid;
+        let n = rho.len();
+        self.sound_speed.resize(n, 0.0);
+        self.vol.resize(n, 0.0);
+        self.p_rho2.resize(n, 0.0);
+        // Zero unless the Eq. 5 viscosity fills it (the force pass reads it either way).
+        self.tau.resize(n, [0.0; 3]);
         p.par_iter_mut()
             .zip(self.sound_speed.par_iter_mut())
-            .zip(rho.par_iter().zip(phase.par_iter()))
+            .zip(self.vol.par_iter_mut().zip(self.p_rho2.par_iter_mut()))
+            .zip(rho.par_iter().zip(phase.par_iter().zip(mass.par_iter())))
             .with_min_len(2048)
-            .for_each(|((p, c), (r, ph))| {
+            .for_each(|(((p, c), (v, pr)), (r, (ph, m)))| {
                 let e = &phases[*ph as usize].eos;
-                *p = e.pressure(*r);
-                *c = e.sound_speed(*r);
+                (*p, *c) = e.pressure_and_sound_speed(*r);
+                *v = m / r;
+                *pr = *p / (r * r);
             });
     }
 
@@ -684,50 +888,52 @@ impl Simulation {
         }
     }
 
-    fn strain_rate<K: Kernel>(&mut self) {
-        let nb = &self.nb_fluid;
+    /// Adds the no-slip walls' part of the Eq. 5 strain rate (ghost velocities, Adami et al.
+    /// 2012) to the fluid part summed in [`Simulation::search`], and forms μ ε̇/ρ² for the
+    /// force pass.
+    fn strain_rate_walls<K: Kernel>(&mut self) {
         let nbw = &self.nb_wall;
         let walls = &self.walls;
+        let phases = &self.phases;
         let Fluid {
             pos,
             vel,
-            rho,
-            mass,
             h,
+            rho,
+            phase,
             strain,
             ..
         } = &mut self.fluid;
-        let (pos, vel, rho, mass, h) = (&*pos, &*vel, &*rho, &*mass, &*h);
+        let (pos, vel, h, rho, phase) = (&*pos, &*vel, &*h, &*rho, &*phase);
+        self.tau.resize(strain.len(), [0.0; 3]);
         strain
             .par_iter_mut()
+            .zip(self.tau.par_iter_mut())
             .enumerate()
-            .with_min_len(256)
-            .for_each(|(i, e)| {
-                let (xi, vi, hi) = (pos[i], vel[i], h[i]);
-                let (mut exx, mut exy, mut eyy) = (0.0, 0.0, 0.0);
-                let mut add = |vol: f64, vji: V2, gw: V2| {
-                    let d = vji.dot(&gw);
-                    exx += vol * (2.0 * vji.x * gw.x - (2.0 / 3.0) * d);
-                    exy += vol * (vji.x * gw.y + vji.y * gw.x);
-                    eyy += vol * (2.0 * vji.y * gw.y - (2.0 / 3.0) * d);
-                };
-                for &j in nb.get(i) {
-                    let j = j as usize;
-                    let rij = xi - pos[j];
-                    let hij = 0.5 * (hi + h[j]);
-                    let gw = rij * K::grad_factor(rij.norm(), hij);
-                    add(mass[j] / rho[j], vel[j] - vi, gw);
-                }
-                for &w in nbw.get(i) {
-                    let w = w as usize;
-                    if !walls.no_slip[w] {
-                        continue;
+            .with_min_len(1024)
+            .for_each(|(i, (e, tau))| {
+                let [mut exx, mut exy, mut eyy] = *e;
+                let nw = nbw.get(i);
+                if !nw.is_empty() {
+                    let (xi, vi) = (pos[i], vel[i]);
+                    let si = K::scale(h[i]);
+                    for &w in nw {
+                        let w = w as usize;
+                        if !walls.no_slip[w] {
+                            continue;
+                        }
+                        let rij = xi - walls.pos[w];
+                        let gw = rij * K::grad_factor_at(rij.norm(), &si);
+                        let (vol, vji) = (walls.volume[w], walls.ghost_vel[w] - vi);
+                        let d = vji.dot(&gw);
+                        exx += vol * (2.0 * vji.x * gw.x - (2.0 / 3.0) * d);
+                        exy += vol * (vji.x * gw.y + vji.y * gw.x);
+                        eyy += vol * (2.0 * vji.y * gw.y - (2.0 / 3.0) * d);
                     }
-                    let rij = xi - walls.pos[w];
-                    let gw = rij * K::grad_factor(rij.norm(), hi);
-                    add(walls.volume[w], walls.ghost_vel[w] - vi, gw);
+                    *e = [exx, exy, eyy];
                 }
-                *e = [exx, exy, eyy];
+                let k = phases[phase[i] as usize].mu / (rho[i] * rho[i]);
+                *tau = [k * exx, k * exy, k * eyy];
             });
     }
 
@@ -738,6 +944,7 @@ impl Simulation {
         let nw = walls.len();
         let phases = &self.phases;
         let cs = &self.sound_speed;
+        let (vol, p_rho2, tau) = (&self.vol, &self.p_rho2, &self.tau);
         let visc = self.case.numerics.viscosity;
         let alpha = self.case.numerics.artificial_viscosity;
         let delta = self.case.numerics.density_diffusion;
@@ -758,13 +965,27 @@ impl Simulation {
             h,
             p,
             phase,
-            strain,
             acc,
             drho,
             ..
         } = &mut self.fluid;
-        let (pos, vel, rho, mass, h, p, phase, strain) =
-            (&*pos, &*vel, &*rho, &*mass, &*h, &*p, &*phase, &*strain);
+        let (pos, vel, rho, mass, h, p, phase) = (&*pos, &*vel, &*rho, &*mass, &*h, &*p, &*phase);
+        let cols = PairCols {
+            pos,
+            vel,
+            rho,
+            mass,
+            vol,
+            h,
+            p,
+            p_rho2,
+            c: cs,
+            tau,
+            phase,
+            phases,
+            alpha,
+            g,
+        };
         acc.par_iter_mut()
             .zip(drho.par_iter_mut())
             .enumerate()
@@ -774,79 +995,49 @@ impl Simulation {
                 let phi = phase[i];
                 let pc = &phases[phi as usize];
                 let mui = pc.mu;
-                let pri = p[i] / (rhoi * rhoi);
+                let pri = p_rho2[i];
                 let mi = mass[i];
+                let (inv_mi, inv_rho_i, vol_i2) = (1.0 / mi, 1.0 / rhoi, vol[i] * vol[i]);
                 let ci = cs[i];
-                let si = strain[i];
-                let ti = [
-                    mui * si[0] / (rhoi * rhoi),
-                    mui * si[1] / (rhoi * rhoi),
-                    mui * si[2] / (rhoi * rhoi),
-                ];
-                let mut ai = V2::zeros();
-                let mut di = 0.0;
-                let mut diff = 0.0;
+                let ti = tau[i];
+                let sci = K::scale(hi);
                 let hydro_k = pc.eos.rho0 / (pc.c0 * pc.c0);
-                for &j in nb.get(i) {
-                    let j = j as usize;
-                    let rij = xi - pos[j];
-                    let r2 = rij.norm_squared();
-                    let r = r2.sqrt();
-                    let hij = 0.5 * (hi + h[j]);
-                    let fw = K::grad_factor(r, hij);
-                    let gw = rij * fw;
-                    let vij = vi - vel[j];
-                    let (rhoj, mj) = (rho[j], mass[j]);
-                    di += mj / rhoj * vij.dot(&gw);
-                    match form {
-                        PressureForm::Zhang2022 => {
-                            let prj = p[j] / (rhoj * rhoj);
-                            ai -= mj * (pri + prj) * gw;
-                        }
-                        PressureForm::HuAdams2006 => {
-                            let (vi, vj) = (mi / rhoi, mj / rhoj);
-                            let pij = (rhoj * p[i] + rhoi * p[j]) / (rhoi + rhoj);
-                            ai -= (vi * vi + vj * vj) * pij / mi * gw;
-                        }
+                let (nbl, fws) = nb.get_with(i);
+                let me = PairSelf {
+                    x: xi,
+                    v: vi,
+                    rho: rhoi,
+                    h: hi,
+                    p: p[i],
+                    p_rho2: pri,
+                    c: ci,
+                    tau: ti,
+                    mu: mui,
+                    phase: phi,
+                    inv_m: inv_mi,
+                    inv_rho: inv_rho_i,
+                    vol2: vol_i2,
+                    hydro_k,
+                };
+                let (mut ai, mut di, diff) = match (form, visc) {
+                    (PressureForm::Zhang2022, Viscosity::Zhang2022) => {
+                        fluid_pairs::<false, true>(&cols, &me, nbl, fws)
                     }
-                    let phj = phase[j];
-                    match visc {
-                        Viscosity::Zhang2022 => {
-                            let muj = phases[phj as usize].mu;
-                            let sj = strain[j];
-                            let k = muj / (rhoj * rhoj);
-                            let t = [ti[0] + k * sj[0], ti[1] + k * sj[1], ti[2] + k * sj[2]];
-                            ai +=
-                                mj * V2::new(t[0] * gw.x + t[1] * gw.y, t[1] * gw.x + t[2] * gw.y);
-                        }
-                        Viscosity::Morris1997 => {
-                            let muj = phases[phj as usize].mu;
-                            let k =
-                                (mui + muj) / (rhoi * rhoj) * (r2 * fw) / (r2 + 0.01 * hij * hij);
-                            ai += mj * k * vij;
-                        }
+                    (PressureForm::Zhang2022, Viscosity::Morris1997) => {
+                        fluid_pairs::<false, false>(&cols, &me, nbl, fws)
                     }
-                    if alpha > 0.0 {
-                        let vr = vij.dot(&rij);
-                        if vr < 0.0 {
-                            let muij = hij * vr / (r2 + 0.01 * hij * hij);
-                            let pij = -alpha * 0.5 * (ci + cs[j]) * muij / (0.5 * (rhoi + rhoj));
-                            ai -= mj * pij * gw;
-                        }
+                    (PressureForm::HuAdams2006, Viscosity::Zhang2022) => {
+                        fluid_pairs::<true, true>(&cols, &me, nbl, fws)
                     }
-                    if delta > 0.0 && phj == phi {
-                        // Hydrostatic part of ρ_j − ρ_i, linearised (Fourtakas et al. 2019):
-                        // ρ0 g·(x_j − x_i)/c0², removed so diffusion leaves hydrostatics alone.
-                        let rho_h = hydro_k * g.dot(&(-rij));
-                        diff += mj / rhoj * 2.0 * (rhoj - rhoi - rho_h) * (-r2 * fw)
-                            / (r2 + 0.01 * hij * hij);
+                    (PressureForm::HuAdams2006, Viscosity::Morris1997) => {
+                        fluid_pairs::<true, false>(&cols, &me, nbl, fws)
                     }
-                }
+                };
                 for &w in nbw.get(i) {
                     let w = w as usize;
                     let riw = xi - walls.pos[w];
                     let r2 = riw.norm_squared();
-                    let fw = K::grad_factor(r2.sqrt(), hi);
+                    let fw = K::grad_factor_at(r2.sqrt(), &sci);
                     let gw = riw * fw;
                     let rhow = walls.rho[phi as usize * nw + w];
                     let vw = walls.volume[w];
@@ -857,7 +1048,7 @@ impl Simulation {
                             ai -= mw * (pri + walls.p[w] / (rhow * rhow)) * gw;
                         }
                         PressureForm::HuAdams2006 => {
-                            let vi = mi / rhoi;
+                            let vi = vol[i];
                             let pij = (rhow * p[i] + rhoi * walls.p[w]) / (rhoi + rhow);
                             ai -= (vi * vi + vw * vw) * pij / mi * gw;
                         }
