@@ -155,7 +155,7 @@ struct PairSelf {
 /// vanish with α = 0 and δ = 0). Monomorphic in the two choices, so the pair loop has no
 /// branch but the approaching-pair test, and that one is a `min`.
 #[inline(always)]
-fn fluid_pairs<const HU: bool, const ZV: bool>(
+fn fluid_pairs<const HU: bool, const ZV: bool, const UH: bool>(
     c: &PairCols,
     me: &PairSelf,
     nbl: &[u32],
@@ -167,7 +167,8 @@ fn fluid_pairs<const HU: bool, const ZV: bool>(
         let (xj, vj_vel) = (c.pos[j], c.vel[j]);
         let (rx, ry) = (me.x.x - xj.x, me.x.y - xj.y);
         let r2 = rx * rx + ry * ry;
-        let hij = 0.5 * (me.h + c.h[j]);
+        // UH: every h is the same, so h_ij = h_i without reading h_j.
+        let hij = if UH { me.h } else { 0.5 * (me.h + c.h[j]) };
         let (gx, gy) = (rx * fw, ry * fw);
         let (vx, vy) = (me.v.x - vj_vel.x, me.v.y - vj_vel.y);
         let (rhoj, mj, vj) = (c.rho[j], c.mass[j], c.vol[j]);
@@ -938,6 +939,7 @@ impl Simulation {
     }
 
     fn forces<K: Kernel>(&mut self) {
+        let h_uniform = self.h_uniform();
         let nb = &self.nb_fluid;
         let nbw = &self.nb_wall;
         let walls = &self.walls;
@@ -970,6 +972,7 @@ impl Simulation {
             ..
         } = &mut self.fluid;
         let (pos, vel, rho, mass, h, p, phase) = (&*pos, &*vel, &*rho, &*mass, &*h, &*p, &*phase);
+        let uniform = h_uniform.is_some();
         let cols = PairCols {
             pos,
             vel,
@@ -1019,19 +1022,20 @@ impl Simulation {
                     vol2: vol_i2,
                     hydro_k,
                 };
+                macro_rules! pairs {
+                    ($hu:literal, $zv:literal) => {
+                        if uniform {
+                            fluid_pairs::<$hu, $zv, true>(&cols, &me, nbl, fws)
+                        } else {
+                            fluid_pairs::<$hu, $zv, false>(&cols, &me, nbl, fws)
+                        }
+                    };
+                }
                 let (mut ai, mut di, diff) = match (form, visc) {
-                    (PressureForm::Zhang2022, Viscosity::Zhang2022) => {
-                        fluid_pairs::<false, true>(&cols, &me, nbl, fws)
-                    }
-                    (PressureForm::Zhang2022, Viscosity::Morris1997) => {
-                        fluid_pairs::<false, false>(&cols, &me, nbl, fws)
-                    }
-                    (PressureForm::HuAdams2006, Viscosity::Zhang2022) => {
-                        fluid_pairs::<true, true>(&cols, &me, nbl, fws)
-                    }
-                    (PressureForm::HuAdams2006, Viscosity::Morris1997) => {
-                        fluid_pairs::<true, false>(&cols, &me, nbl, fws)
-                    }
+                    (PressureForm::Zhang2022, Viscosity::Zhang2022) => pairs!(false, true),
+                    (PressureForm::Zhang2022, Viscosity::Morris1997) => pairs!(false, false),
+                    (PressureForm::HuAdams2006, Viscosity::Zhang2022) => pairs!(true, true),
+                    (PressureForm::HuAdams2006, Viscosity::Morris1997) => pairs!(true, false),
                 };
                 for &w in nbw.get(i) {
                     let w = w as usize;
