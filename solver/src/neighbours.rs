@@ -128,6 +128,27 @@ impl CellGrid {
         }
     }
 
+    /// The ranges of sorted indices in the 3x3 cells around `p`, one per row of cells, as
+    /// `(start, end)` pairs (empty rows included): the same ranges as
+    /// [`CellGrid::for_each_candidate_range`], for loops that keep their sums in registers
+    /// (a closure's captured sums live in memory).
+    #[inline(always)]
+    pub fn candidate_ranges(&self, p: V2) -> [(usize, usize); 3] {
+        let (cx, cy) = self.coords(p);
+        let x0 = cx.saturating_sub(1);
+        let x1 = (cx + 1).min(self.nx - 1);
+        let y0 = cy.saturating_sub(1);
+        let y1 = (cy + 1).min(self.ny - 1);
+        let mut out = [(0, 0); 3];
+        for (k, row) in (y0..=y1).enumerate() {
+            out[k] = (
+                self.start[row * self.nx + x0] as usize,
+                self.start[row * self.nx + x1 + 1] as usize,
+            );
+        }
+        out
+    }
+
     /// Calls `f` with the ranges of sorted indices in the 3x3 cells around `p` (one range
     /// per row of cells, in increasing order).
     #[inline(always)]

@@ -705,8 +705,8 @@ impl Simulation {
                     let uniform = h_uniform == Some(hi);
                     let s2 = 4.0 * hi * hi;
                     let (mut axx, mut axy, mut ayx, mut ayy) = (0.0, 0.0, 0.0, 0.0);
-                    grid.for_each_candidate_range(xi, |range| {
-                        for j in range {
+                    for (a, b) in grid.candidate_ranges(xi) {
+                        for j in a..b {
                             let rij = xi - pos[j];
                             let r2 = rij.norm_squared();
                             let inside = if uniform {
@@ -731,7 +731,7 @@ impl Simulation {
                                 ayy += v.y * g.y;
                             }
                         }
-                    });
+                    }
                     let d = axx + ayy;
                     let (exx, exy, eyy) = (
                         2.0 * axx - (2.0 / 3.0) * d,
