@@ -33,10 +33,23 @@ impl Tait {
         }
     }
 
+    /// (ρ/ρ0)^γ: by repeated multiplication when γ is a whole number up to 16 (γ = 7 in
+    /// every case here; a few times faster than `powf`, within a few ulp of it).
+    #[inline(always)]
+    fn ratio_pow(&self, rho: f64) -> f64 {
+        let x = rho / self.rho0;
+        let n = self.gamma as i32;
+        if (1..=16).contains(&n) && n as f64 == self.gamma {
+            x.powi(n)
+        } else {
+            x.powf(self.gamma)
+        }
+    }
+
     /// Pressure at density `rho`, Pa.
     #[inline(always)]
     pub fn pressure(&self, rho: f64) -> f64 {
-        self.p_r * ((rho / self.rho0).powf(self.gamma) - 1.0) + self.p0
+        self.p_r * (self.ratio_pow(rho) - 1.0) + self.p0
     }
 
     /// Density at pressure `p` (inverse of Eq. 8), kg/m³; clamped at [`MIN_RELATIVE_STATE`].
@@ -59,7 +72,7 @@ impl Tait {
     /// [`Tait::sound_speed`] to rounding.
     #[inline(always)]
     pub fn pressure_and_sound_speed(&self, rho: f64) -> (f64, f64) {
-        let s = (rho / self.rho0).powf(self.gamma);
+        let s = self.ratio_pow(rho);
         let p = self.p_r * (s - 1.0) + self.p0;
         (p, (self.gamma * self.p_r * s / rho).max(0.0).sqrt())
     }
