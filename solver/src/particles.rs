@@ -4,7 +4,6 @@
 //! Units: positions m, velocities m/s, density kg/m³, mass kg, pressure Pa, h m.
 
 use nalgebra::Vector2;
-use rayon::prelude::*;
 
 /// 2D vector of f64.
 pub type V2 = Vector2<f64>;
@@ -66,16 +65,21 @@ impl Fluid {
     /// the start of every evaluation, and each of them is recomputed for every particle
     /// after it (EOS, strain rate, forces), so their old order is never read.
     pub fn permute(&mut self, perm: &[u32], scratch: &mut PermuteScratch) {
-        permute_col(&mut self.id, perm, &mut scratch.id);
-        permute_col(&mut self.phase, perm, &mut scratch.phase);
-        permute_col(&mut self.block, perm, &mut scratch.block);
-        permute_col(&mut self.pos, perm, &mut scratch.pos);
-        permute_col(&mut self.vel, perm, &mut scratch.vel);
-        permute_col(&mut self.rho, perm, &mut scratch.rho);
-        permute_col(&mut self.mass, perm, &mut scratch.mass);
-        permute_col(&mut self.h, perm, &mut scratch.h);
-        permute_col(&mut self.vel_prev, perm, &mut scratch.vel_prev);
-        permute_col(&mut self.rho_prev, perm, &mut scratch.rho_prev);
+        // One task per column in a single parallel section (ten sections would each wake
+        // the pool).
+        let s = scratch;
+        rayon::scope(|sc| {
+            sc.spawn(|_| permute_col(&mut self.id, perm, &mut s.id));
+            sc.spawn(|_| permute_col(&mut self.phase, perm, &mut s.phase));
+            sc.spawn(|_| permute_col(&mut self.block, perm, &mut s.block));
+            sc.spawn(|_| permute_col(&mut self.pos, perm, &mut s.pos));
+            sc.spawn(|_| permute_col(&mut self.vel, perm, &mut s.vel));
+            sc.spawn(|_| permute_col(&mut self.rho, perm, &mut s.rho));
+            sc.spawn(|_| permute_col(&mut self.mass, perm, &mut s.mass));
+            sc.spawn(|_| permute_col(&mut self.h, perm, &mut s.h));
+            sc.spawn(|_| permute_col(&mut self.vel_prev, perm, &mut s.vel_prev));
+            sc.spawn(|_| permute_col(&mut self.rho_prev, perm, &mut s.rho_prev));
+        });
     }
 
     /// Total linear momentum Σ m v, kg m/s.
@@ -116,12 +120,9 @@ fn permute_col<T: Copy + Send + Sync + Default>(col: &mut Vec<T>, perm: &[u32], 
     if col.is_empty() {
         return;
     }
-    tmp.resize(col.len(), T::default());
+    tmp.clear();
     let src: &[T] = col;
-    tmp.par_iter_mut()
-        .zip(perm.par_iter())
-        .with_min_len(4096)
-        .for_each(|(dst, &k)| *dst = src[k as usize]);
+    tmp.extend(perm.iter().map(|&k| src[k as usize]));
     std::mem::swap(col, tmp);
 }
 
