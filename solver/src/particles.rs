@@ -65,21 +65,61 @@ impl Fluid {
     /// the start of every evaluation, and each of them is recomputed for every particle
     /// after it (EOS, strain rate, forces), so their old order is never read.
     pub fn permute(&mut self, perm: &[u32], scratch: &mut PermuteScratch) {
-        // One task per column in a single parallel section (ten sections would each wake
-        // the pool).
-        let s = scratch;
-        rayon::scope(|sc| {
-            sc.spawn(|_| permute_col(&mut self.id, perm, &mut s.id));
-            sc.spawn(|_| permute_col(&mut self.phase, perm, &mut s.phase));
-            sc.spawn(|_| permute_col(&mut self.block, perm, &mut s.block));
-            sc.spawn(|_| permute_col(&mut self.pos, perm, &mut s.pos));
-            sc.spawn(|_| permute_col(&mut self.vel, perm, &mut s.vel));
-            sc.spawn(|_| permute_col(&mut self.rho, perm, &mut s.rho));
-            sc.spawn(|_| permute_col(&mut self.mass, perm, &mut s.mass));
-            sc.spawn(|_| permute_col(&mut self.h, perm, &mut s.h));
-            sc.spawn(|_| permute_col(&mut self.vel_prev, perm, &mut s.vel_prev));
-            sc.spawn(|_| permute_col(&mut self.rho_prev, perm, &mut s.rho_prev));
-        });
+        // Four groups of columns (about 22 bytes per particle each) in one parallel section:
+        // ten parallel loops would each wake the pool; `join` does not allocate.
+        let Fluid {
+            id,
+            phase,
+            block,
+            pos,
+            vel,
+            rho,
+            mass,
+            h,
+            vel_prev,
+            rho_prev,
+            ..
+        } = self;
+        let PermuteScratch {
+            id: sid,
+            phase: sphase,
+            block: sblock,
+            pos: spos,
+            vel: svel,
+            rho: srho,
+            mass: smass,
+            h: sh,
+            vel_prev: svp,
+            rho_prev: srp,
+        } = scratch;
+        rayon::join(
+            || {
+                rayon::join(
+                    || {
+                        permute_col(pos, perm, spos);
+                        permute_col(id, perm, sid);
+                        permute_col(phase, perm, sphase);
+                        permute_col(block, perm, sblock);
+                    },
+                    || {
+                        permute_col(vel, perm, svel);
+                        permute_col(rho, perm, srho);
+                    },
+                )
+            },
+            || {
+                rayon::join(
+                    || {
+                        permute_col(vel_prev, perm, svp);
+                        permute_col(mass, perm, smass);
+                    },
+                    || {
+                        permute_col(h, perm, sh);
+                        permute_col(rho_prev, perm, srp);
+                    },
+                )
+            },
+        );
     }
 
     /// Total linear momentum Σ m v, kg m/s.
