@@ -1,4 +1,5 @@
-//! Kernel evaluation throughput: W and ∇W per second for each kernel.
+//! Kernel evaluation throughput: W and ∇W per second for each kernel (∇W both from h and from
+//! the precomputed constants of `Kernel::scale`, as the solver's pair loops use it).
 #![allow(missing_docs)]
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use solver::kernel::{CubicSpline, Kernel, WendlandC2, Zhang2022};
@@ -17,6 +18,15 @@ fn bench_kernel<K: Kernel>(c: &mut Criterion, name: &str) {
         b.iter(|| {
             rs.iter()
                 .map(|&r| K::grad_factor(black_box(r), h))
+                .sum::<f64>()
+        })
+    });
+    // What the solver's pair loops call: the constants of h computed once per particle.
+    let s = K::scale(h);
+    g.bench_function("grad_at_scale", |b| {
+        b.iter(|| {
+            rs.iter()
+                .map(|&r| K::grad_factor_at(black_box(r), &s))
                 .sum::<f64>()
         })
     });

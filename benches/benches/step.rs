@@ -1,5 +1,6 @@
 //! Whole steps of the wet dam break (Wendland C2, h/Δx = 1.3) at about 30,000 and 300,000
-//! particles, and the surface-tension stage on the static two-phase drop.
+//! particles, and the surface-tension stage on the static two-phase drop and on the Hysing
+//! rising bubble (each with and without surface tension).
 #![allow(missing_docs)]
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use solver::case::Case;
@@ -7,6 +8,7 @@ use solver::sim::Simulation;
 
 const WET: &str = include_str!("../../validation/cases/dam-break-wet.toml");
 const DROP: &str = include_str!("../../validation/cases/laplace-drop.toml");
+const BUBBLE: &str = include_str!("../../validation/cases/hysing-tc1.toml");
 
 fn case(text: &str, sets: &[(&str, String)]) -> Case {
     let o: Vec<(String, String)> = sets
@@ -46,6 +48,20 @@ fn steps(c: &mut Criterion) {
     g.bench_function("laplace-drop-40k-without-surface-tension", |b| {
         b.iter(|| sim.step().unwrap())
     });
+    // The Hysing rising bubble at Δx = 0.0125 m (R/Δx = 20, ~13k particles), the paper's
+    // surface-tension model on and off.
+    for (label, st) in [
+        ("hysing-bubble-13k-with-surface-tension", true),
+        ("hysing-bubble-13k-without-surface-tension", false),
+    ] {
+        let mut k = case(BUBBLE, &[("numerics.dx", "0.0125".into())]);
+        if !st {
+            k.physics.surface_tension = None;
+        }
+        let mut sim = Simulation::new(&k).unwrap();
+        g.throughput(Throughput::Elements(sim.n_fluid() as u64));
+        g.bench_function(label, |b| b.iter(|| sim.step().unwrap()));
+    }
     g.finish();
 }
 

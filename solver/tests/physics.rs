@@ -215,6 +215,75 @@ fn total_momentum_is_conserved_to_round_off() {
     }
 }
 
+/// The neighbour search is also the strain-rate pass and stores ∇W_ij/r_ij per pair: its
+/// lists must equal brute force, its values the kernel, and its strain rate the Eq. 5 sum
+/// written out directly, for every kernel, with fixed and variable h.
+#[test]
+fn fused_search_equals_brute_force_and_the_kernel() {
+    use rand::{Rng, SeedableRng};
+    for kernel in KernelKind::ALL {
+        for variable in [false, true] {
+            let mut case = free_block(kernel.name(), "zhang2022");
+            if !variable {
+                case.numerics.smoothing_length = solver::case::SmoothingLength::Fixed;
+            }
+            let mut sim = Simulation::new(&case).unwrap();
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+            for v in sim.fluid.vel.iter_mut() {
+                *v = V2::new(rng.gen_range(-0.2..0.2), rng.gen_range(-0.2..0.2));
+            }
+            for _ in 0..5 {
+                sim.step().unwrap();
+            }
+            let f = &sim.fluid;
+            let oracle = solver::neighbours::brute_force(&f.pos, &f.h);
+            let nb = sim.fluid_neighbours();
+            let scale = kernel.grad_factor(f.h[0], f.h[0]).abs();
+            let mut pairs = 0;
+            for i in 0..f.len() {
+                let (js, vals) = nb.get_with(i);
+                let mut got = js.to_vec();
+                got.sort_unstable();
+                assert_eq!(
+                    got, oracle[i],
+                    "{kernel:?} variable h {variable}: particle {i}"
+                );
+                let (mut e, mut size) = ([0.0; 3], 0.0);
+                for (&j, &val) in js.iter().zip(vals) {
+                    let j = j as usize;
+                    let rij = f.pos[i] - f.pos[j];
+                    let want = kernel.grad_factor(rij.norm(), 0.5 * (f.h[i] + f.h[j]));
+                    assert!(
+                        (val - want).abs() <= 1e-12 * (want.abs() + scale),
+                        "{kernel:?}: pair ({i}, {j}) {val} vs {want}"
+                    );
+                    let (gw, v, vol) = (rij * want, f.vel[j] - f.vel[i], f.mass[j] / f.rho[j]);
+                    let d = v.dot(&gw);
+                    let t = [
+                        vol * (2.0 * v.x * gw.x - (2.0 / 3.0) * d),
+                        vol * (v.x * gw.y + v.y * gw.x),
+                        vol * (2.0 * v.y * gw.y - (2.0 / 3.0) * d),
+                    ];
+                    for k in 0..3 {
+                        e[k] += t[k];
+                        size += t[k].abs();
+                    }
+                    pairs += 1;
+                }
+                for k in 0..3 {
+                    assert!(
+                        (f.strain[i][k] - e[k]).abs() <= 1e-12 * size.max(1e-300),
+                        "{kernel:?} variable h {variable}: strain of {i}[{k}] {} vs {}",
+                        f.strain[i][k],
+                        e[k]
+                    );
+                }
+            }
+            assert!(pairs > 10 * f.len(), "only {pairs} pairs");
+        }
+    }
+}
+
 fn run_with_threads(case: &Case, threads: usize, steps: usize) -> Simulation {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
