@@ -258,6 +258,9 @@ pub struct Simulation {
     perm: Vec<u32>,
     scratch: PermuteScratch,
     stage: StageSeconds,
+    /// The time-step extremes of the current state, from the health check that ended the last
+    /// step (cleared whenever the derivatives are recomputed).
+    next_extremes: Option<StateExtremes>,
     /// The cell side the fluid grid was last built for (2 h_max), m.
     search_cell: f64,
     /// Whether all fluid particles share one fixed h (and which), once known.
@@ -326,6 +329,7 @@ impl Simulation {
             perm: Vec::new(),
             scratch: PermuteScratch::default(),
             stage: StageSeconds::default(),
+            next_extremes: None,
             search_cell: 0.0,
             h_uniform: None,
         };
@@ -363,7 +367,10 @@ impl Simulation {
         self.last_dt = limits.dt;
         self.last_limits = limits;
         let t0 = Instant::now();
-        let health = self.check_health();
+        // The health check and the next step's limits in one pass over the particles.
+        let (bad, ext) = self.scan(true, true);
+        self.next_extremes = Some(ext);
+        let health = if bad { self.check_health() } else { Ok(()) };
         self.stage.limits_and_health += t0.elapsed().as_secs_f64();
         health?;
         Ok(StepInfo {
@@ -479,45 +486,91 @@ impl Simulation {
 
     /// The time-step limits for the current state, and the step to take.
     pub fn limits(&self) -> DtLimits {
-        let f = &self.fluid;
-        let phases = &self.phases;
-        let sigma = self
-            .case
+        self.limits_from(self.scan(false, true).1)
+    }
+
+    /// σ of the surface-tension model, 0 without one.
+    fn sigma(&self) -> f64 {
+        self.case
             .physics
             .surface_tension
             .as_ref()
-            .map_or(0.0, |s| s.sigma());
-        let ext = (0..f.len())
+            .map_or(0.0, |s| s.sigma())
+    }
+
+    /// One parallel pass over the particles: whether any is unhealthy (when `health`) and the
+    /// extremes of the time-step limits (when `extremes`). The step runs both at its end, so
+    /// the next step's limits need no pass of their own (the state does not change in
+    /// between); only when a particle is unhealthy does a second pass find the first one.
+    fn scan(&self, health: bool, extremes: bool) -> (bool, StateExtremes) {
+        let sigma = self.sigma();
+        let f = &self.fluid;
+        let cs = &self.sound_speed;
+        let band = self.case.health.density_band;
+        let m = self.case.health.domain_margin;
+        let (lo, hi) = (self.case.domain.min, self.case.domain.max);
+        let (x0, x1, y0, y1) = (lo[0] - m, hi[0] + m, lo[1] - m, hi[1] + m);
+        // Per phase: μ, and the density band (never below 0: ρ ≤ 0 is never healthy).
+        let mut per_phase = [(0.0, 0.0, 0.0); 256];
+        for (k, pc) in self.phases.iter().enumerate() {
+            let r0 = pc.eos.rho0;
+            per_phase[k] = (pc.mu, (r0 * (1.0 - band)).max(0.0), r0 * (1.0 + band));
+        }
+        let flags = &self.surface.flag;
+        let two_pi_sigma = 2.0 * std::f64::consts::PI * sigma;
+        (0..f.len())
             .into_par_iter()
             .with_min_len(2048)
             .fold(
-                || StateExtremes::IDENTITY,
-                |mut e, i| {
-                    let h = f.h[i];
-                    let c = self.sound_speed[i];
-                    e.acoustic = e.acoustic.min(h / (c + f.vel[i].norm()));
-                    let mu = phases[f.phase[i] as usize].mu;
-                    if mu > 0.0 {
-                        e.viscous = e.viscous.min(f.rho[i] * h * h / mu);
+                || (false, StateExtremes::IDENTITY),
+                |(mut bad, mut e), i| {
+                    let (x, v, r, h) = (f.pos[i], f.vel[i], f.rho[i], f.h[i]);
+                    let (mu, rmin, rmax) = per_phase[f.phase[i] as usize];
+                    if health {
+                        // As `health_of`, without naming the reason (a second pass does).
+                        let ok = x.x.is_finite()
+                            && x.y.is_finite()
+                            && v.x.is_finite()
+                            && v.y.is_finite()
+                            && r.is_finite()
+                            && r > 0.0
+                            && r >= rmin
+                            && r <= rmax
+                            && x.x >= x0
+                            && x.x <= x1
+                            && x.y >= y0
+                            && x.y <= y1;
+                        bad |= !ok;
                     }
-                    let a = f.acc[i].norm();
-                    if a > 0.0 {
-                        e.body_force = e.body_force.min((h / a).sqrt());
+                    if extremes {
+                        e.acoustic = e.acoustic.min(h / (cs[i] + v.norm()));
+                        if mu > 0.0 {
+                            e.viscous = e.viscous.min(r * h * h / mu);
+                        }
+                        let a = f.acc[i].norm();
+                        if a > 0.0 {
+                            e.body_force = e.body_force.min((h / a).sqrt());
+                        }
+                        if sigma > 0.0
+                            && matches!(
+                                flags.get(i),
+                                Some(Interface::Interface | Interface::FreeSurface)
+                            )
+                        {
+                            e.capillary = e.capillary.min((r * h * h * h / two_pi_sigma).sqrt());
+                        }
                     }
-                    if sigma > 0.0
-                        && matches!(
-                            self.surface.flag.get(i),
-                            Some(Interface::Interface | Interface::FreeSurface)
-                        )
-                    {
-                        let cap =
-                            (f.rho[i] * h * h * h / (2.0 * std::f64::consts::PI * sigma)).sqrt();
-                        e.capillary = e.capillary.min(cap);
-                    }
-                    e
+                    (bad, e)
                 },
             )
-            .reduce(|| StateExtremes::IDENTITY, StateExtremes::merge);
+            .reduce(
+                || (false, StateExtremes::IDENTITY),
+                |(b1, e1), (b2, e2)| (b1 || b2, StateExtremes::merge(e1, e2)),
+            )
+    }
+
+    /// The limits and the step from the extremes of the current state.
+    fn limits_from(&self, ext: StateExtremes) -> DtLimits {
         let (cfl, visc, force, max_dt) = match &self.case.time.step {
             StepControl::Adaptive {
                 cfl,
@@ -557,8 +610,12 @@ impl Simulation {
         l
     }
 
-    fn choose_dt(&self) -> Result<DtLimits, Diverged> {
-        let l = self.limits();
+    fn choose_dt(&mut self) -> Result<DtLimits, Diverged> {
+        let ext = match self.next_extremes.take() {
+            Some(e) => e,
+            None => self.scan(false, true).1,
+        };
+        let l = self.limits_from(ext);
         if let StepControl::Adaptive { min_dt, .. } = &self.case.time.step {
             // NaN counts as collapsed too.
             if l.dt.is_nan() || l.dt < *min_dt {
@@ -595,6 +652,8 @@ impl Simulation {
     /// Recomputes every derived quantity and the rates (a, dρ/dt) from positions,
     /// velocities and densities: the body of stage 4 of the scheme.
     pub fn compute_derivatives(&mut self) {
+        // The state is about to change: extremes of the last health check no longer hold.
+        self.next_extremes = None;
         let kernel = self.case.numerics.kernel;
         let mut clock = Instant::now();
         let mut lap = |slot: &mut f64| {
@@ -718,7 +777,11 @@ impl Simulation {
                             if !inside || j == i {
                                 continue;
                             }
-                            let fw = pair_grad_factor::<K>(r2.sqrt(), &si, h[j]);
+                            let fw = if uniform {
+                                K::grad_factor_at(r2.sqrt(), &si)
+                            } else {
+                                pair_grad_factor::<K>(r2.sqrt(), &si, h[j])
+                            };
                             idx.push(j as u32);
                             val.push(fw);
                             if with_strain {
@@ -1086,52 +1149,53 @@ impl Simulation {
     }
 
     fn check_health(&self) -> Result<(), Diverged> {
-        let f = &self.fluid;
-        let band = self.case.health.density_band;
-        let m = self.case.health.domain_margin;
-        let (lo, hi) = (self.case.domain.min, self.case.domain.max);
-        let phases = &self.phases;
-        let bad = (0..f.len())
+        let bad = (0..self.fluid.len())
             .into_par_iter()
             .with_min_len(2048)
-            .find_map_first(|i| {
-                let (x, v, r) = (f.pos[i], f.vel[i], f.rho[i]);
-                if !(x.x.is_finite() && x.y.is_finite()) {
-                    return Some((i, DivergenceReason::NotFinite { field: "position" }));
-                }
-                if !(v.x.is_finite() && v.y.is_finite()) {
-                    return Some((i, DivergenceReason::NotFinite { field: "velocity" }));
-                }
-                if !r.is_finite() {
-                    return Some((i, DivergenceReason::NotFinite { field: "density" }));
-                }
-                let r0 = phases[f.phase[i] as usize].eos.rho0;
-                // A density at or below zero is never healthy, whatever the band.
-                let (rmin, rmax) = ((r0 * (1.0 - band)).max(0.0), r0 * (1.0 + band));
-                if r <= 0.0 || r < rmin || r > rmax {
-                    return Some((
-                        i,
-                        DivergenceReason::DensityOutOfBand {
-                            rho: r,
-                            min: rmin,
-                            max: rmax,
-                        },
-                    ));
-                }
-                if x.x < lo[0] - m || x.x > hi[0] + m || x.y < lo[1] - m || x.y > hi[1] + m {
-                    return Some((i, DivergenceReason::LeftDomain { x: x.x, y: x.y }));
-                }
-                None
-            });
+            .find_map_first(|i| self.health_of(i).map(|r| (i, r)));
         match bad {
             None => Ok(()),
             Some((i, reason)) => Err(Diverged {
                 step: self.step,
                 time: self.time,
-                particle: f.id[i],
+                particle: self.fluid.id[i],
                 reason,
             }),
         }
+    }
+
+    /// What is wrong with particle i, if anything: NaN/∞, density out of its band (or ≤ 0),
+    /// outside the domain box by more than the margin.
+    #[inline(always)]
+    fn health_of(&self, i: usize) -> Option<DivergenceReason> {
+        let f = &self.fluid;
+        let band = self.case.health.density_band;
+        let m = self.case.health.domain_margin;
+        let (lo, hi) = (self.case.domain.min, self.case.domain.max);
+        let (x, v, r) = (f.pos[i], f.vel[i], f.rho[i]);
+        if !(x.x.is_finite() && x.y.is_finite()) {
+            return Some(DivergenceReason::NotFinite { field: "position" });
+        }
+        if !(v.x.is_finite() && v.y.is_finite()) {
+            return Some(DivergenceReason::NotFinite { field: "velocity" });
+        }
+        if !r.is_finite() {
+            return Some(DivergenceReason::NotFinite { field: "density" });
+        }
+        let r0 = self.phases[f.phase[i] as usize].eos.rho0;
+        // A density at or below zero is never healthy, whatever the band.
+        let (rmin, rmax) = ((r0 * (1.0 - band)).max(0.0), r0 * (1.0 + band));
+        if r <= 0.0 || r < rmin || r > rmax {
+            return Some(DivergenceReason::DensityOutOfBand {
+                rho: r,
+                min: rmin,
+                max: rmax,
+            });
+        }
+        if x.x < lo[0] - m || x.x > hi[0] + m || x.y < lo[1] - m || x.y > hi[1] + m {
+            return Some(DivergenceReason::LeftDomain { x: x.x, y: x.y });
+        }
+        None
     }
 
     /// Fluid-fluid neighbour lists of the current step (for probes and surface models).
