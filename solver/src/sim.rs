@@ -4,11 +4,13 @@
 //! 1. choose Δt (fixed, or the smallest of the limits in [`crate::timestep`]);
 //! 2. integrate ([`Integrator`]): `verlet` (Monaghan 1989, as in DualSPHysics; one force
 //!    evaluation per step) or `symplectic` (position Verlet, two evaluations per step);
-//! 3. each evaluation ([`Simulation::compute_derivatives`]): smoothing length → cell sort and
-//!    neighbour lists → EOS (Eq. 8) → wall extrapolation (Adami et al. 2012) → strain rate
-//!    (Eq. 5) → continuity and momentum (Eq. 4) with gravity and the optional buoyancy of
-//!    Eq. 6;
-//! 4. health check: NaN/∞, density band, domain box.
+//! 3. each evaluation ([`Simulation::compute_derivatives`]): smoothing length → cell sort →
+//!    EOS (Eq. 8) → neighbour lists, which store ∇W_ij/r_ij per pair and sum the fluid part
+//!    of the strain rate (Eq. 5) in the same pass → wall extrapolation (Adami et al. 2012) →
+//!    surface tension → the walls' part of the strain rate → continuity and momentum
+//!    (Eq. 4) with gravity and the optional buoyancy of Eq. 6;
+//! 4. health check: NaN/∞, density band, domain box, in one pass with the extremes the next
+//!    step's limits need (a second pass names the first bad particle when there is one).
 //!
 //! A kick-drift-kick leapfrog that kicks ρ like v, with both rates taken at the same half
 //! state, integrates the acoustic ρ–v oscillation like forward Euler and grows without bound
