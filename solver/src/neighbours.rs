@@ -176,6 +176,16 @@ pub struct Csr {
     val: Vec<f64>,
 }
 
+impl Csr {
+    /// Empties the chunk, keeping its buffers.
+    fn clear(&mut self) {
+        self.offsets.clear();
+        self.idx.clear();
+        self.val.clear();
+        self.offsets.push(0);
+    }
+}
+
 /// Neighbour lists for `n` particles, stored in fixed chunks of [`CHUNK`] particles.
 #[derive(Debug, Clone, Default)]
 pub struct ChunkedLists {
@@ -187,19 +197,11 @@ impl ChunkedLists {
     /// Rebuilds the lists: `fill(i, out)` appends the neighbours of particle i to `out`.
     /// Buffers are reused, so after the first steps no allocation happens.
     pub fn build(&mut self, n: usize, fill: impl Fn(usize, &mut Vec<u32>) + Sync) {
-        self.n = n;
-        let nchunks = n.div_ceil(CHUNK);
-        if self.chunks.len() < nchunks {
-            self.chunks.resize_with(nchunks, Csr::default);
-        }
-        self.chunks[..nchunks]
+        self.chunks_for(n)
             .par_iter_mut()
             .enumerate()
             .for_each(|(c, csr)| {
-                csr.offsets.clear();
-                csr.idx.clear();
-                csr.val.clear();
-                csr.offsets.push(0);
+                csr.clear();
                 for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
                     fill(i, &mut csr.idx);
                     csr.offsets.push(csr.idx.len() as u32);
@@ -218,26 +220,29 @@ impl ChunkedLists {
         fill: impl Fn(usize, &mut T, &mut Vec<u32>, &mut Vec<f64>) + Sync,
     ) {
         assert_eq!(out.len(), n, "one output per particle");
-        self.n = n;
-        let nchunks = n.div_ceil(CHUNK);
-        if self.chunks.len() < nchunks {
-            self.chunks.resize_with(nchunks, Csr::default);
-        }
-        self.chunks[..nchunks]
+        self.chunks_for(n)
             .par_iter_mut()
             .zip(out.par_chunks_mut(CHUNK))
             .enumerate()
             .for_each(|(c, (csr, out))| {
-                csr.offsets.clear();
-                csr.idx.clear();
-                csr.val.clear();
-                csr.offsets.push(0);
+                csr.clear();
                 for (l, o) in out.iter_mut().enumerate() {
                     fill(c * CHUNK + l, o, &mut csr.idx, &mut csr.val);
                     debug_assert_eq!(csr.idx.len(), csr.val.len(), "one value per pair");
                     csr.offsets.push(csr.idx.len() as u32);
                 }
             });
+    }
+
+    /// The chunks for `n` particles (kept from earlier builds, so no allocation after the
+    /// first steps).
+    fn chunks_for(&mut self, n: usize) -> &mut [Csr] {
+        self.n = n;
+        let nchunks = n.div_ceil(CHUNK);
+        if self.chunks.len() < nchunks {
+            self.chunks.resize_with(nchunks, Csr::default);
+        }
+        &mut self.chunks[..nchunks]
     }
 
     /// Neighbours of particle i.
