@@ -129,9 +129,9 @@ impl CellGrid {
     }
 
     /// The ranges of sorted indices in the 3x3 cells around `p`, one per row of cells, as
-    /// `(start, end)` pairs (empty rows included): the same ranges as
-    /// [`CellGrid::for_each_candidate_range`], for loops that keep their sums in registers
-    /// (a closure's captured sums live in memory).
+    /// `(start, end)` pairs (rows outside the grid and empty rows give empty ranges). Loops
+    /// over these keep their sums in registers (a closure's captured sums live in memory);
+    /// [`CellGrid::for_each_candidate_range`] is the closure form.
     #[inline(always)]
     pub fn candidate_ranges(&self, p: V2) -> [(usize, usize); 3] {
         let (cx, cy) = self.coords(p);
@@ -153,14 +153,7 @@ impl CellGrid {
     /// per row of cells, in increasing order).
     #[inline(always)]
     pub fn for_each_candidate_range(&self, p: V2, mut f: impl FnMut(Range<usize>)) {
-        let (cx, cy) = self.coords(p);
-        let x0 = cx.saturating_sub(1);
-        let x1 = (cx + 1).min(self.nx - 1);
-        let y0 = cy.saturating_sub(1);
-        let y1 = (cy + 1).min(self.ny - 1);
-        for row in y0..=y1 {
-            let a = self.start[row * self.nx + x0] as usize;
-            let b = self.start[row * self.nx + x1 + 1] as usize;
+        for (a, b) in self.candidate_ranges(p) {
             if a < b {
                 f(a..b);
             }

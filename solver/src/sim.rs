@@ -53,6 +53,10 @@ pub struct PhaseConsts {
     pub mu: f64,
     /// Sound speed at ρ0, m/s.
     pub c0: f64,
+    /// ρ0/c0², s²/m² (the linearised hydrostatic density difference of δ-SPH).
+    pub hydro_k: f64,
+    /// Healthy density band [ρ_min, ρ_max] (ρ_min never below 0), kg/m³.
+    pub rho_band: (f64, f64),
 }
 
 /// What one step did.
@@ -68,19 +72,21 @@ pub struct StepInfo {
 /// since [`Simulation::reset_stage_seconds`]); the bench command prints them.
 #[derive(Debug, Clone, Copy, Default, serde::Serialize)]
 pub struct StageSeconds {
-    /// Time-step limits and the health check.
+    /// The health check and the time-step limits (one pass at the end of each step).
     pub limits_and_health: f64,
     /// Integrator updates of x, v, ρ.
     pub integrate: f64,
     /// Smoothing length, cell sort and permutation of the columns.
     pub sort: f64,
-    /// Fluid-fluid and fluid-wall neighbour lists.
+    /// Neighbour lists (fluid-fluid with ∇W/r per pair, fluid-wall, wall-fluid) and, with the
+    /// Eq. 5 viscosity, the fluid part of the strain rate summed in the same pass.
     pub neighbours: f64,
     /// EOS and wall extrapolation.
     pub eos_and_walls: f64,
     /// The surface-tension model.
     pub surface_tension: f64,
-    /// The strain-rate pass of Eq. 5.
+    /// The walls' part of the Eq. 5 strain rate and μ ε̇/ρ² (the fluid part is in
+    /// `neighbours`).
     pub strain_rate: f64,
     /// The force pass (continuity and momentum).
     pub forces: f64,
@@ -96,11 +102,24 @@ impl StageSeconds {
             + self.strain_rate
             + self.forces
     }
+}
 
-    /// Every stage, summed.
-    pub fn total(&self) -> f64 {
-        self.derivatives() + self.limits_and_health + self.integrate
-    }
+/// Whether a particle at x with velocity v and density ρ is healthy: finite, ρ inside its
+/// band [ρ_min, ρ_max] and above 0, inside the domain box widened by the margin
+/// (`bx` = [x_min, x_max, y_min, y_max]). The one definition of health: the step's scan
+/// calls it, and `Simulation::health_of` only names what failed.
+#[inline(always)]
+fn healthy(x: V2, v: V2, rho: f64, band: (f64, f64), bx: &[f64; 4]) -> bool {
+    // Comparisons are false for NaN, so a NaN or infinite coordinate or density fails them.
+    v.x.is_finite()
+        && v.y.is_finite()
+        && rho > 0.0
+        && rho >= band.0
+        && rho <= band.1
+        && x.x >= bx[0]
+        && x.x <= bx[1]
+        && x.y >= bx[2]
+        && x.y <= bx[3]
 }
 
 /// ∇W factor of the pair (i, j) at h_ij = (h_i + h_j)/2, from the [`Scale`] of i when h_j = h_i
@@ -265,8 +284,9 @@ pub struct Simulation {
     next_extremes: Option<StateExtremes>,
     /// The cell side the fluid grid was last built for (2 h_max), m.
     search_cell: f64,
-    /// Whether all fluid particles share one fixed h (and which), once known.
-    h_uniform: Option<Option<f64>>,
+    /// The smoothing length when every fluid particle has the same fixed one (a fixed h
+    /// never changes, so this is decided once, at set-up).
+    h_uniform: Option<f64>,
 }
 
 impl Simulation {
@@ -284,10 +304,14 @@ impl Simulation {
             .iter()
             .map(|p| {
                 let eos = Tait::from_phase(p);
+                let c0 = eos.sound_speed(p.rho0);
+                let band = case.health.density_band;
                 PhaseConsts {
                     eos,
                     mu: p.mu,
-                    c0: eos.sound_speed(p.rho0),
+                    c0,
+                    hydro_k: eos.rho0 / (c0 * c0),
+                    rho_band: ((p.rho0 * (1.0 - band)).max(0.0), p.rho0 * (1.0 + band)),
                 }
             })
             .collect();
@@ -335,6 +359,10 @@ impl Simulation {
             search_cell: 0.0,
             h_uniform: None,
         };
+        if sim.case.numerics.smoothing_length == SmoothingLength::Fixed {
+            let h = &sim.fluid.h;
+            sim.h_uniform = h.first().copied().filter(|&h0| h.iter().all(|&x| x == h0));
+        }
         let nw = sim.walls.len();
         sim.walls.rho = vec![0.0; nw * sim.phases.len()];
         sim.compute_derivatives();
@@ -508,16 +536,7 @@ impl Simulation {
         let sigma = self.sigma();
         let f = &self.fluid;
         let cs = &self.sound_speed;
-        let band = self.case.health.density_band;
-        let m = self.case.health.domain_margin;
-        let (lo, hi) = (self.case.domain.min, self.case.domain.max);
-        let (x0, x1, y0, y1) = (lo[0] - m, hi[0] + m, lo[1] - m, hi[1] + m);
-        // Per phase: μ, and the density band (never below 0: ρ ≤ 0 is never healthy).
-        let mut per_phase = [(0.0, 0.0, 0.0); 256];
-        for (k, pc) in self.phases.iter().enumerate() {
-            let r0 = pc.eos.rho0;
-            per_phase[k] = (pc.mu, (r0 * (1.0 - band)).max(0.0), r0 * (1.0 + band));
-        }
+        let bx = self.health_box();
         let flags = &self.surface.flag;
         let two_pi_sigma = 2.0 * std::f64::consts::PI * sigma;
         (0..f.len())
@@ -526,26 +545,14 @@ impl Simulation {
             .fold(
                 || (false, StateExtremes::IDENTITY),
                 |(mut bad, mut e), i| {
-                    let (x, v, r, h) = (f.pos[i], f.vel[i], f.rho[i], f.h[i]);
-                    let (mu, rmin, rmax) = per_phase[f.phase[i] as usize];
+                    let (v, r, h) = (f.vel[i], f.rho[i], f.h[i]);
+                    let pc = &self.phases[f.phase[i] as usize];
                     if health {
-                        // As `health_of`, without naming the reason (a second pass does).
-                        let ok = x.x.is_finite()
-                            && x.y.is_finite()
-                            && v.x.is_finite()
-                            && v.y.is_finite()
-                            && r.is_finite()
-                            && r > 0.0
-                            && r >= rmin
-                            && r <= rmax
-                            && x.x >= x0
-                            && x.x <= x1
-                            && x.y >= y0
-                            && x.y <= y1;
-                        bad |= !ok;
+                        bad |= !healthy(f.pos[i], v, r, pc.rho_band, &bx);
                     }
                     if extremes {
                         e.acoustic = e.acoustic.min(h / (cs[i] + v.norm()));
+                        let mu = pc.mu;
                         if mu > 0.0 {
                             e.viscous = e.viscous.min(r * h * h / mu);
                         }
@@ -569,6 +576,13 @@ impl Simulation {
                 || (false, StateExtremes::IDENTITY),
                 |(b1, e1), (b2, e2)| (b1 || b2, StateExtremes::merge(e1, e2)),
             )
+    }
+
+    /// The domain box widened by the health margin: [x_min, x_max, y_min, y_max], m.
+    fn health_box(&self) -> [f64; 4] {
+        let m = self.case.health.domain_margin;
+        let (lo, hi) = (self.case.domain.min, self.case.domain.max);
+        [lo[0] - m, hi[0] + m, lo[1] - m, hi[1] + m]
     }
 
     /// The limits and the step from the extremes of the current state.
@@ -726,19 +740,6 @@ impl Simulation {
         self.fluid.permute(&self.perm, &mut self.scratch);
     }
 
-    /// The smoothing length when every fluid particle has the same one (checked once: a fixed
-    /// h never changes).
-    fn h_uniform(&mut self) -> Option<f64> {
-        if let SmoothingLength::Variable = self.case.numerics.smoothing_length {
-            return None;
-        }
-        *self.h_uniform.get_or_insert_with(|| {
-            let h = &self.fluid.h;
-            let h0 = *h.first()?;
-            h.par_iter().all(|&x| x == h0).then_some(h0)
-        })
-    }
-
     /// Fluid-fluid lists with ∇W_ij/r_ij stored per pair, and, with the Eq. 5 viscosity, the
     /// fluid part of the strain rate summed in the same pass (the wall part is added by
     /// [`Simulation::strain_rate_walls`] once the ghost velocities are known); then the
@@ -746,7 +747,7 @@ impl Simulation {
     fn search<K: Kernel>(&mut self) {
         let cell = self.search_cell;
         let with_strain = self.case.numerics.viscosity == Viscosity::Zhang2022;
-        let h_uniform = self.h_uniform();
+        let h_uniform = self.h_uniform;
         {
             let grid = &self.grid;
             let vol = &self.vol;
@@ -971,7 +972,6 @@ impl Simulation {
             ..
         } = &mut self.fluid;
         let (pos, vel, h, rho, phase) = (&*pos, &*vel, &*h, &*rho, &*phase);
-        self.tau.resize(strain.len(), [0.0; 3]);
         strain
             .par_iter_mut()
             .zip(self.tau.par_iter_mut())
@@ -1004,7 +1004,6 @@ impl Simulation {
     }
 
     fn forces<K: Kernel>(&mut self) {
-        let h_uniform = self.h_uniform();
         let nb = &self.nb_fluid;
         let nbw = &self.nb_wall;
         let walls = &self.walls;
@@ -1037,7 +1036,7 @@ impl Simulation {
             ..
         } = &mut self.fluid;
         let (pos, vel, rho, mass, h, p, phase) = (&*pos, &*vel, &*rho, &*mass, &*h, &*p, &*phase);
-        let uniform = h_uniform.is_some();
+        let uniform = self.h_uniform.is_some();
         let cols = PairCols {
             pos,
             vel,
@@ -1069,7 +1068,7 @@ impl Simulation {
                 let ci = cs[i];
                 let ti = tau[i];
                 let sci = K::scale(hi);
-                let hydro_k = pc.eos.rho0 / (pc.c0 * pc.c0);
+                let hydro_k = pc.hydro_k;
                 let (nbl, fws) = nb.get_with(i);
                 let me = PairSelf {
                     x: xi,
@@ -1151,10 +1150,11 @@ impl Simulation {
     }
 
     fn check_health(&self) -> Result<(), Diverged> {
+        let bx = self.health_box();
         let bad = (0..self.fluid.len())
             .into_par_iter()
             .with_min_len(2048)
-            .find_map_first(|i| self.health_of(i).map(|r| (i, r)));
+            .find_map_first(|i| self.health_of(i, &bx).map(|r| (i, r)));
         match bad {
             None => Ok(()),
             Some((i, reason)) => Err(Diverged {
@@ -1166,38 +1166,26 @@ impl Simulation {
         }
     }
 
-    /// What is wrong with particle i, if anything: NaN/∞, density out of its band (or ≤ 0),
-    /// outside the domain box by more than the margin.
-    #[inline(always)]
-    fn health_of(&self, i: usize) -> Option<DivergenceReason> {
+    /// What is wrong with particle i, if anything (see [`healthy`]), in the order NaN/∞
+    /// position, velocity, density; density out of its band (or ≤ 0); outside the box.
+    fn health_of(&self, i: usize, bx: &[f64; 4]) -> Option<DivergenceReason> {
         let f = &self.fluid;
-        let band = self.case.health.density_band;
-        let m = self.case.health.domain_margin;
-        let (lo, hi) = (self.case.domain.min, self.case.domain.max);
         let (x, v, r) = (f.pos[i], f.vel[i], f.rho[i]);
-        if !(x.x.is_finite() && x.y.is_finite()) {
-            return Some(DivergenceReason::NotFinite { field: "position" });
+        let (min, max) = self.phases[f.phase[i] as usize].rho_band;
+        if healthy(x, v, r, (min, max), bx) {
+            return None;
         }
-        if !(v.x.is_finite() && v.y.is_finite()) {
-            return Some(DivergenceReason::NotFinite { field: "velocity" });
-        }
-        if !r.is_finite() {
-            return Some(DivergenceReason::NotFinite { field: "density" });
-        }
-        let r0 = self.phases[f.phase[i] as usize].eos.rho0;
-        // A density at or below zero is never healthy, whatever the band.
-        let (rmin, rmax) = ((r0 * (1.0 - band)).max(0.0), r0 * (1.0 + band));
-        if r <= 0.0 || r < rmin || r > rmax {
-            return Some(DivergenceReason::DensityOutOfBand {
-                rho: r,
-                min: rmin,
-                max: rmax,
-            });
-        }
-        if x.x < lo[0] - m || x.x > hi[0] + m || x.y < lo[1] - m || x.y > hi[1] + m {
-            return Some(DivergenceReason::LeftDomain { x: x.x, y: x.y });
-        }
-        None
+        Some(if !(x.x.is_finite() && x.y.is_finite()) {
+            DivergenceReason::NotFinite { field: "position" }
+        } else if !(v.x.is_finite() && v.y.is_finite()) {
+            DivergenceReason::NotFinite { field: "velocity" }
+        } else if !r.is_finite() {
+            DivergenceReason::NotFinite { field: "density" }
+        } else if !(r > 0.0 && r >= min && r <= max) {
+            DivergenceReason::DensityOutOfBand { rho: r, min, max }
+        } else {
+            DivergenceReason::LeftDomain { x: x.x, y: x.y }
+        })
     }
 
     /// Fluid-fluid neighbour lists of the current step (for probes and surface models).
