@@ -57,6 +57,7 @@ pub mod error;
 pub mod kernel;
 pub mod neighbours;
 pub mod particles;
+pub mod scatter;
 pub mod setup;
 pub mod sim;
 pub mod surface;

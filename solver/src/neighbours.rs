@@ -3,9 +3,12 @@
 //! A dense grid of square cells, each at least as wide as the largest support 2·h_max, is
 //! rebuilt every step by a stable counting sort. Fluid particles are then stored in cell
 //! order (row-major), so the 3x3 block of cells around a particle is three contiguous ranges
-//! of indices, one per row. Neighbour lists are built in parallel over fixed-size chunks of
-//! particles ([`ChunkedLists`]): the chunking does not depend on the number of threads, so
-//! lists, and everything computed from them, are identical for any thread count.
+//! of indices, one per row, and the neighbours after a particle in that order are the rest
+//! of its own row's range and the row above. Neighbour lists are built in parallel over
+//! chunks of consecutive particles ([`ChunkedLists`]), of [`CHUNK`] particles or, for the
+//! fluid lists, of the blocks of the symmetric search ([`crate::scatter`]): the chunking
+//! does not depend on the number of threads, so lists, and everything computed from them,
+//! are identical for any thread count.
 //!
 //! A pair (i, j) are neighbours when |x_i − x_j| ≤ 2 h_ij with h_ij = (h_i + h_j)/2; the
 //! inclusive bound matters for the `zhang2022` kernel, whose support includes q = 2.
@@ -129,24 +132,40 @@ impl CellGrid {
     }
 
     /// The ranges of sorted indices in the 3x3 cells around `p`, one per row of cells, as
-    /// `(start, end)` pairs (rows outside the grid and empty rows give empty ranges). Loops
-    /// over these keep their sums in registers (a closure's captured sums live in memory);
-    /// [`CellGrid::for_each_candidate_range`] is the closure form.
+    /// `(start, end)` pairs: the row below, the row of `p`, the row above, in increasing
+    /// index order (rows outside the grid give the empty range (0, 0)). Loops over these keep
+    /// their sums in registers (a closure's captured sums live in memory);
+    /// [`CellGrid::for_each_candidate_range`] is the closure form. The particles after a
+    /// particle i in cell order that can be its neighbours are `i + 1..` the end of its own
+    /// row's range and the whole row above.
     #[inline(always)]
     pub fn candidate_ranges(&self, p: V2) -> [(usize, usize); 3] {
         let (cx, cy) = self.coords(p);
         let x0 = cx.saturating_sub(1);
         let x1 = (cx + 1).min(self.nx - 1);
-        let y0 = cy.saturating_sub(1);
-        let y1 = (cy + 1).min(self.ny - 1);
-        let mut out = [(0, 0); 3];
-        for (k, row) in (y0..=y1).enumerate() {
-            out[k] = (
-                self.start[row * self.nx + x0] as usize,
-                self.start[row * self.nx + x1 + 1] as usize,
-            );
-        }
-        out
+        let row = |r: usize| {
+            (
+                self.start[r * self.nx + x0] as usize,
+                self.start[r * self.nx + x1 + 1] as usize,
+            )
+        };
+        [
+            if cy > 0 { row(cy - 1) } else { (0, 0) },
+            row(cy),
+            if cy + 1 < self.ny {
+                row(cy + 1)
+            } else {
+                (0, 0)
+            },
+        ]
+    }
+
+    /// The largest sorted index that can be a neighbour of a particle at `p` (the end of the
+    /// 3x3 block, less one), or 0 for an empty block.
+    #[inline(always)]
+    pub fn last_candidate(&self, p: V2) -> usize {
+        let [_, own, above] = self.candidate_ranges(p);
+        above.1.max(own.1).saturating_sub(1)
     }
 
     /// Calls `f` with the ranges of sorted indices in the 3x3 cells around `p` (one range
@@ -164,9 +183,11 @@ impl CellGrid {
 /// One chunk's neighbour lists in compressed-row form, with an optional value per pair.
 #[derive(Debug, Clone, Default)]
 pub struct Csr {
-    offsets: Vec<u32>,
-    idx: Vec<u32>,
-    val: Vec<f64>,
+    /// `idx[offsets[l]..offsets[l + 1]]` are the neighbours of the chunk's l-th particle.
+    pub(crate) offsets: Vec<u32>,
+    pub(crate) idx: Vec<u32>,
+    /// One value per pair, or none.
+    pub(crate) val: Vec<f64>,
 }
 
 impl Csr {
@@ -177,24 +198,47 @@ impl Csr {
         self.val.clear();
         self.offsets.push(0);
     }
+
+    /// Ends the current particle's list.
+    #[inline(always)]
+    pub(crate) fn end_particle(&mut self) {
+        self.offsets.push(self.idx.len() as u32);
+    }
 }
 
-/// Neighbour lists for `n` particles, stored in fixed chunks of [`CHUNK`] particles.
-#[derive(Debug, Clone, Default)]
+/// Neighbour lists for `n` particles, stored in chunks of consecutive particles (of
+/// [`CHUNK`] particles, or of the blocks of a symmetric pass, see [`crate::scatter`]).
+///
+/// A list holds either every neighbour j of i or, when [`ChunkedLists::later_only`], only
+/// those with j > i (the fluid lists of a case without surface tension, whose passes are all
+/// symmetric). Either way a list is in increasing order of j.
+#[derive(Debug, Clone)]
 pub struct ChunkedLists {
     n: usize,
+    chunk: usize,
+    later_only: bool,
     chunks: Vec<Csr>,
+}
+
+impl Default for ChunkedLists {
+    fn default() -> Self {
+        ChunkedLists {
+            n: 0,
+            chunk: CHUNK,
+            later_only: false,
+            chunks: Vec::new(),
+        }
+    }
 }
 
 impl ChunkedLists {
     /// Rebuilds the lists: `fill(i, out)` appends the neighbours of particle i to `out`.
     /// Buffers are reused, so after the first steps no allocation happens.
     pub fn build(&mut self, n: usize, fill: impl Fn(usize, &mut Vec<u32>) + Sync) {
-        self.chunks_for(n)
+        self.chunks_for(n, CHUNK, false)
             .par_iter_mut()
             .enumerate()
             .for_each(|(c, csr)| {
-                csr.clear();
                 for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
                     fill(i, &mut csr.idx);
                     csr.offsets.push(csr.idx.len() as u32);
@@ -202,56 +246,45 @@ impl ChunkedLists {
             });
     }
 
-    /// Rebuilds the lists with one value per pair and one output per particle:
-    /// `fill(i, out_i, idx, val)` appends the neighbours of particle i to `idx` and as many
-    /// values to `val`, and may write `out_i` (`out` has one entry per particle). Chunked like
-    /// [`ChunkedLists::build`], so the result does not depend on the number of threads.
-    pub fn build_with<T: Send>(
-        &mut self,
-        n: usize,
-        out: &mut [T],
-        fill: impl Fn(usize, &mut T, &mut Vec<u32>, &mut Vec<f64>) + Sync,
-    ) {
-        assert_eq!(out.len(), n, "one output per particle");
-        self.chunks_for(n)
-            .par_iter_mut()
-            .zip(out.par_chunks_mut(CHUNK))
-            .enumerate()
-            .for_each(|(c, (csr, out))| {
-                csr.clear();
-                for (l, o) in out.iter_mut().enumerate() {
-                    fill(c * CHUNK + l, o, &mut csr.idx, &mut csr.val);
-                    debug_assert_eq!(csr.idx.len(), csr.val.len(), "one value per pair");
-                    csr.offsets.push(csr.idx.len() as u32);
-                }
-            });
-    }
-
-    /// The chunks for `n` particles (kept from earlier builds, so no allocation after the
-    /// first steps).
-    fn chunks_for(&mut self, n: usize) -> &mut [Csr] {
+    /// The chunks for `n` particles in chunks of `chunk`, emptied (kept from earlier
+    /// builds, so no allocation after the first steps). Chunk c holds particles
+    /// `c·chunk..(c + 1)·chunk`, each ended by [`Csr::end_particle`]; `later_only` says
+    /// whether the lists will hold only the neighbours j > i.
+    pub(crate) fn chunks_for(&mut self, n: usize, chunk: usize, later_only: bool) -> &mut [Csr] {
+        assert!(chunk > 0, "chunk of 0 particles");
         self.n = n;
-        let nchunks = n.div_ceil(CHUNK);
+        self.chunk = chunk;
+        self.later_only = later_only;
+        let nchunks = n.div_ceil(chunk);
         if self.chunks.len() < nchunks {
             self.chunks.resize_with(nchunks, Csr::default);
         }
-        &mut self.chunks[..nchunks]
+        let chunks = &mut self.chunks[..nchunks];
+        for c in chunks.iter_mut() {
+            c.clear();
+        }
+        chunks
+    }
+
+    /// Whether each list holds only the neighbours j > i (see the type's doc).
+    pub fn later_only(&self) -> bool {
+        self.later_only
     }
 
     /// Neighbours of particle i.
     #[inline(always)]
     pub fn get(&self, i: usize) -> &[u32] {
-        let csr = &self.chunks[i / CHUNK];
-        let l = i % CHUNK;
+        let csr = &self.chunks[i / self.chunk];
+        let l = i % self.chunk;
         &csr.idx[csr.offsets[l] as usize..csr.offsets[l + 1] as usize]
     }
 
-    /// Neighbours of particle i and their values (lists built by
-    /// [`ChunkedLists::build_with`]; empty values otherwise).
+    /// Neighbours of particle i and their values (one per pair when the builder stored
+    /// them, as the fluid search does; empty otherwise).
     #[inline(always)]
     pub fn get_with(&self, i: usize) -> (&[u32], &[f64]) {
-        let csr = &self.chunks[i / CHUNK];
-        let l = i % CHUNK;
+        let csr = &self.chunks[i / self.chunk];
+        let l = i % self.chunk;
         let r = csr.offsets[l] as usize..csr.offsets[l + 1] as usize;
         (&csr.idx[r.clone()], csr.val.get(r).unwrap_or(&[]))
     }
@@ -266,12 +299,21 @@ impl ChunkedLists {
         self.n == 0
     }
 
-    /// Total number of (directed) pairs.
+    /// Total number of directed pairs (i, j) and (j, i) counted apart, whether the lists
+    /// hold both or only the later one.
     pub fn pairs(&self) -> usize {
-        self.chunks[..self.n.div_ceil(CHUNK)]
+        if self.n == 0 {
+            return 0;
+        }
+        let stored: usize = self.chunks[..self.n.div_ceil(self.chunk)]
             .iter()
             .map(|c| c.idx.len())
-            .sum()
+            .sum();
+        if self.later_only {
+            2 * stored
+        } else {
+            stored
+        }
     }
 }
 

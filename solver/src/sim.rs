@@ -7,8 +7,10 @@
 //! 3. each evaluation ([`Simulation::compute_derivatives`]): smoothing length → cell sort →
 //!    EOS (Eq. 8) → neighbour lists, which store ∇W_ij/r_ij per pair and sum the fluid part
 //!    of the strain rate (Eq. 5) in the same pass → wall extrapolation (Adami et al. 2012) →
-//!    surface tension → the walls' part of the strain rate → continuity and momentum
-//!    (Eq. 4) with gravity and the optional buoyancy of Eq. 6;
+//!    surface tension → the strain rate's walls' part → continuity and momentum (Eq. 4)
+//!    with gravity and the optional buoyancy of Eq. 6. The two passes over fluid pairs (the
+//!    search with the strain rate, and the forces) take each pair once and add its terms
+//!    to both particles ([`crate::scatter`]);
 //! 4. health check: NaN/∞, density band, domain box, in one pass with the extremes the next
 //!    step's limits need (a second pass names the first bad particle when there is one).
 //!
@@ -29,8 +31,9 @@
 //! form of Morris et al. 1997, whatever the fluid's viscous model; a free-slip wall has none.
 //!
 //! # Determinism
-//! Every per-particle sum is a gather over a neighbour list in a fixed order, and neighbour
-//! lists are built in fixed chunks, so results are bitwise identical for any thread count.
+//! Neighbour lists are built in chunks fixed by the particles alone; the symmetric pair
+//! passes add in fixed blocks, each in index order ([`crate::scatter`]); every other sum is
+//! a gather over a list in its order. So results are bitwise identical for any thread count.
 
 use crate::case::{Case, Integrator, PressureForm, SmoothingLength, StepControl, Viscosity};
 use crate::eos::Tait;
@@ -38,6 +41,7 @@ use crate::error::{CaseError, Diverged, DivergenceReason};
 use crate::kernel::{Kernel, KernelKind, Scale};
 use crate::neighbours::{CellGrid, ChunkedLists};
 use crate::particles::{Fluid, PermuteScratch, Sym2, Walls, V2};
+use crate::scatter::{Acc4, BlockScatter};
 use crate::setup;
 use crate::surface::{zhang2022, Interface, SurfaceState, SurfaceTension};
 use crate::timestep::{DtLimits, Governing, StateExtremes};
@@ -85,8 +89,8 @@ pub struct StageSeconds {
     pub eos_and_walls: f64,
     /// The surface-tension model.
     pub surface_tension: f64,
-    /// The walls' part of the Eq. 5 strain rate and μ ε̇/ρ² (the fluid part is in
-    /// `neighbours`).
+    /// The Eq. 5 strain rate from the fluid sums of the search, with the walls' part, and
+    /// μ ε̇/ρ² (the fluid pairs' work is in `neighbours`).
     pub strain_rate: f64,
     /// The force pass (continuity and momentum).
     pub forces: f64,
@@ -140,11 +144,12 @@ struct PairCols<'a> {
     rho: &'a [f64],
     mass: &'a [f64],
     vol: &'a [f64],
+    inv_rho: &'a [f64],
+    inv_m: &'a [f64],
     h: &'a [f64],
     p: &'a [f64],
-    p_rho2: &'a [f64],
     c: &'a [f64],
-    tau: &'a [Sym2],
+    sigma: &'a [Sym2],
     phase: &'a [u8],
     phases: &'a [PhaseConsts],
     alpha: f64,
@@ -160,77 +165,146 @@ struct PairSelf {
     p: f64,
     p_rho2: f64,
     c: f64,
-    tau: Sym2,
+    sigma: Sym2,
     mu: f64,
     phase: u8,
+    m: f64,
     inv_m: f64,
     inv_rho: f64,
+    vol: f64,
     vol2: f64,
     hydro_k: f64,
 }
 
-/// The fluid-fluid part of the force pass for one particle: (a_i, Σ V_j v_ij·∇W_ij, and the
-/// density-diffusion sum), with the Hu & Adams pressure term when `HU` (else the paper's
-/// p/ρ² form) and the Eq. 5 viscous stress when `ZV` (else Morris et al. 1997); Monaghan's
-/// artificial viscosity and the δ-SPH term of Fourtakas et al. 2019 are always summed (they
-/// vanish with α = 0 and δ = 0). Monomorphic in the two choices, so the pair loop has no
-/// branch but the approaching-pair test, and that one is a `min`.
+impl PairCols<'_> {
+    #[inline(always)]
+    fn me(&self, i: usize) -> PairSelf {
+        let ph = self.phase[i];
+        let pc = &self.phases[ph as usize];
+        let vol = self.vol[i];
+        PairSelf {
+            x: self.pos[i],
+            v: self.vel[i],
+            rho: self.rho[i],
+            h: self.h[i],
+            p: self.p[i],
+            p_rho2: self.p[i] * (self.inv_rho[i] * self.inv_rho[i]),
+            c: self.c[i],
+            sigma: self.sigma[i],
+            mu: pc.mu,
+            phase: ph,
+            m: self.mass[i],
+            inv_m: self.inv_m[i],
+            inv_rho: self.inv_rho[i],
+            vol,
+            vol2: vol * vol,
+            hydro_k: pc.hydro_k,
+        }
+    }
+}
+
+/// The fluid-fluid part of the force pass for the pairs (i, j), j > i, of one particle i,
+/// each pair computed once ([`crate::scatter`]): j's share is added to `out[j − i]` and i's
+/// returned, as [a_x, a_y, Σ V_j v_ij·∇W_ij, δ-SPH sum]. With the Hu & Adams pressure
+/// term when `HU` (else the paper's p/ρ² form) and the Eq. 5 viscous stress when `ZV` (else
+/// Morris et al. 1997); Monaghan's artificial viscosity and the δ-SPH term of Fourtakas et
+/// al. 2019 are always summed (they vanish with α = 0 and δ = 0). `UH`: every h is the same.
+/// Monomorphic in the choices, so the pair loop has no branch but the same-phase test of
+/// δ-SPH and the approaching-pair test, and that one is a `min`.
+///
+/// With r = x_i − x_j, v = v_i − v_j and g = ∇_i W_ij = r F_ij (∇_j W_ji = −g), every term
+/// is a pair factor symmetric in (i, j) times g or v and a factor of the other side:
+/// continuity V_j v·g and V_i v·g; the pressure and Π_ij terms −m_j s g and +m_i s g
+/// (Hu & Adams: ∓(V_i² + V_j²) p̃_ij g/m); the Eq. 5 stress +m_j S g and −m_i S g with
+/// S = μ_i ε̇_i/ρ_i² + μ_j ε̇_j/ρ_j²; Morris +m_j K v and −m_i K v; δ-SPH +V_j ψ and −V_i ψ.
 #[inline(always)]
 fn fluid_pairs<const HU: bool, const ZV: bool, const UH: bool>(
     c: &PairCols,
     me: &PairSelf,
     nbl: &[u32],
     fws: &[f64],
-) -> (V2, f64, f64) {
+    i: usize,
+    out: &mut [Acc4],
+) -> Acc4 {
     let (mut ax, mut ay, mut d, mut f) = (0.0, 0.0, 0.0, 0.0);
     for (&j, &fw) in nbl.iter().zip(fws) {
         let j = j as usize;
         let (xj, vj_vel) = (c.pos[j], c.vel[j]);
         let (rx, ry) = (me.x.x - xj.x, me.x.y - xj.y);
-        let r2 = rx * rx + ry * ry;
+        let r2 = rx.mul_add(rx, ry * ry);
         // UH: every h is the same, so h_ij = h_i without reading h_j.
         let hij = if UH { me.h } else { 0.5 * (me.h + c.h[j]) };
         let (gx, gy) = (rx * fw, ry * fw);
         let (vx, vy) = (me.v.x - vj_vel.x, me.v.y - vj_vel.y);
         let (rhoj, mj, vj) = (c.rho[j], c.mass[j], c.vol[j]);
         // One division per pair: 1/((r² + 0.01 h²)(ρ_i + ρ_j)) gives both reciprocals.
-        let (den, rho_sum) = (r2 + 0.01 * hij * hij, me.rho + rhoj);
+        let (den, rho_sum) = ((0.01 * hij).mul_add(hij, r2), me.rho + rhoj);
         let inv_both = 1.0 / (den * rho_sum);
         let (inv_den, inv_rho_sum) = (rho_sum * inv_both, den * inv_both);
-        d += vj * (vx * gx + vy * gy);
-        // Terms along ∇W: pressure and Monaghan's Π_ij (approaching pairs only).
-        let mut along = if HU {
-            let pij = (rhoj * me.p + me.rho * c.p[j]) * inv_rho_sum;
-            (me.vol2 + vj * vj) * pij * me.inv_m
-        } else {
-            mj * (me.p_rho2 + c.p_rho2[j])
-        };
-        let vr = (vx * rx + vy * ry).min(0.0);
+        let vg = vx.mul_add(gx, vy * gy);
+        d = vj.mul_add(vg, d);
+        let dj = me.vol * vg;
+        // Monaghan's Π_ij (approaching pairs only).
+        let vr = vx.mul_add(rx, vy * ry).min(0.0);
         let pi_ij = -c.alpha * (me.c + c.c[j]) * (hij * vr * inv_den) * inv_rho_sum;
-        along += mj * pi_ij;
-        ax -= along * gx;
-        ay -= along * gy;
-        let phj = c.phase[j];
-        if ZV {
-            let tj = c.tau[j];
-            let (s0, s1, s2) = (me.tau[0] + tj[0], me.tau[1] + tj[1], me.tau[2] + tj[2]);
-            ax += mj * (s0 * gx + s1 * gy);
-            ay += mj * (s1 * gx + s2 * gy);
-        } else {
-            // (μ_i + μ_j)/(ρ_i ρ_j) m_j = (μ_i + μ_j) V_j/ρ_i.
-            let muj = c.phases[phj as usize].mu;
-            let kv = (me.mu + muj) * me.inv_rho * vj * (r2 * fw) * inv_den;
-            ax += kv * vx;
-            ay += kv * vy;
+        let (mut ajx, mut ajy) = (0.0, 0.0);
+        if ZV || !HU {
+            // The stress part, S·g with S = σ_i + σ_j (− Π_ij I in the paper's form).
+            let sj = c.sigma[j];
+            let (mut s0, s1, mut s2) = (
+                me.sigma[0] + sj[0],
+                me.sigma[1] + sj[1],
+                me.sigma[2] + sj[2],
+            );
+            if !HU {
+                s0 -= pi_ij;
+                s2 -= pi_ij;
+            }
+            let (tx, ty) = (s0.mul_add(gx, s1 * gy), s1.mul_add(gx, s2 * gy));
+            ax = mj.mul_add(tx, ax);
+            ay = mj.mul_add(ty, ay);
+            ajx = -me.m * tx;
+            ajy = -me.m * ty;
         }
+        if HU {
+            // Hu & Adams: ∓(V_i² + V_j²) p̃_ij g/m, and Π_ij along g.
+            let pij = rhoj.mul_add(me.p, me.rho * c.p[j]) * inv_rho_sum;
+            let pv = vj.mul_add(vj, me.vol2) * pij;
+            let along_i = pv.mul_add(me.inv_m, mj * pi_ij);
+            let along_j = pv.mul_add(c.inv_m[j], me.m * pi_ij);
+            ax = (-along_i).mul_add(gx, ax);
+            ay = (-along_i).mul_add(gy, ay);
+            ajx = along_j.mul_add(gx, ajx);
+            ajy = along_j.mul_add(gy, ajy);
+        }
+        let phj = c.phase[j];
+        let q = r2 * fw * inv_den;
+        if !ZV {
+            // (μ_i + μ_j)/(ρ_i ρ_j) (r·∇W)/(r² + 0.01 h²), times m_j for i and m_i for j.
+            let muj = c.phases[phj as usize].mu;
+            let k = (me.mu + muj) * (me.inv_rho * c.inv_rho[j]) * q;
+            let (kx, ky) = (k * vx, k * vy);
+            ax = mj.mul_add(kx, ax);
+            ay = mj.mul_add(ky, ay);
+            ajx = (-me.m).mul_add(kx, ajx);
+            ajy = (-me.m).mul_add(ky, ajy);
+        }
+        let mut fj = 0.0;
         if phj == me.phase {
             // Hydrostatic part of ρ_j − ρ_i, linearised (Fourtakas et al. 2019): ρ0 g·(x_j −
             // x_i)/c0², removed so diffusion leaves hydrostatics alone; same phase only.
-            let rho_h = me.hydro_k * (c.g.x * -rx + c.g.y * -ry);
-            f += vj * 2.0 * (rhoj - me.rho - rho_h) * (-r2 * fw) * inv_den;
+            let rho_h = me.hydro_k * c.g.x.mul_add(-rx, c.g.y * -ry);
+            let psi = (rhoj - me.rho - rho_h) * (-2.0 * q);
+            f = vj.mul_add(psi, f);
+            fj = -me.vol * psi;
         }
+        let o = &mut out[j - i];
+        o[0] += ajx;
+        o[1] += ajy;
+        o[2] += dj;
+        o[3] += fj;
     }
-    (V2::new(ax, ay), d, f)
+    [ax, ay, d, f]
 }
 
 /// A running simulation.
@@ -256,10 +330,15 @@ pub struct Simulation {
     pub sound_speed: Vec<f64>,
     /// Volume m/ρ of each fluid particle this step, m² (derived, read by the neighbour passes).
     vol: Vec<f64>,
-    /// p/ρ² of each fluid particle this step (derived, for the paper's pressure term).
-    p_rho2: Vec<f64>,
-    /// μ ε̇/ρ² of each fluid particle (the Eq. 5 stress over ρ², from the strain-rate pass).
-    tau: Vec<Sym2>,
+    /// 1/ρ and 1/m of each fluid particle this step (derived, for the pair passes).
+    inv_rho: Vec<f64>,
+    inv_m: Vec<f64>,
+
+    /// The particle's own part of the pair stress over ρ² in Eq. 4: μ ε̇/ρ² − (p/ρ²) I in
+    /// the paper's pressure form, μ ε̇/ρ² alone in Hu & Adams' (whose pressure term is not a
+    /// sum of the two sides); μ ε̇/ρ² is zero but with the Eq. 5 viscosity. Derived: the EOS
+    /// pass writes the pressure part and the strain-rate pass adds the viscous one.
+    sigma: Vec<Sym2>,
     /// Interface flags, curvature, normals and surface-tension accelerations of this step.
     pub surface: SurfaceState,
     surface_scratch: zhang2022::Scratch,
@@ -278,6 +357,13 @@ pub struct Simulation {
     keys: Vec<u32>,
     perm: Vec<u32>,
     scratch: PermuteScratch,
+    /// Block buffers of the symmetric fluid-fluid force pass.
+    pair_sums: BlockScatter,
+    /// Block buffers of the fluid part of the strain rate (summed in the search).
+    strain_sums: BlockScatter,
+    /// Whether the fluid lists hold only the later neighbours (no surface tension: every
+    /// fluid pair pass is symmetric); decided at set-up.
+    later_only_lists: bool,
     stage: StageSeconds,
     /// The time-step extremes of the current state, from the health check that ended the last
     /// step (cleared whenever the derivatives are recomputed).
@@ -334,8 +420,9 @@ impl Simulation {
             last_dt: 0.0,
             sound_speed: Vec::new(),
             vol: Vec::new(),
-            p_rho2: Vec::new(),
-            tau: Vec::new(),
+            inv_rho: Vec::new(),
+            inv_m: Vec::new(),
+            sigma: Vec::new(),
             surface: SurfaceState::default(),
             surface_scratch: zhang2022::Scratch::default(),
             div_full: crate::with_kernel!(case.numerics.kernel, K => {
@@ -354,6 +441,9 @@ impl Simulation {
             keys: Vec::new(),
             perm: Vec::new(),
             scratch: PermuteScratch::default(),
+            pair_sums: BlockScatter::default(),
+            strain_sums: BlockScatter::default(),
+            later_only_lists: case.physics.surface_tension.is_none(),
             stage: StageSeconds::default(),
             next_extremes: None,
             search_cell: 0.0,
@@ -691,7 +781,7 @@ impl Simulation {
             self.surface_tension::<K>();
             lap(&mut st.surface_tension);
             if self.case.numerics.viscosity == Viscosity::Zhang2022 {
-                self.strain_rate_walls::<K>();
+                self.strain_rate::<K>();
             }
             lap(&mut st.strain_rate);
             self.forces::<K>();
@@ -740,44 +830,49 @@ impl Simulation {
         self.fluid.permute(&self.perm, &mut self.scratch);
     }
 
-    /// Fluid-fluid lists with ∇W_ij/r_ij stored per pair, and, with the Eq. 5 viscosity, the
-    /// fluid part of the strain rate summed in the same pass (the wall part is added by
-    /// [`Simulation::strain_rate_walls`] once the ghost velocities are known); then the
-    /// fluid-wall and wall-fluid lists.
+    /// Fluid-fluid lists with ∇W_ij/r_ij stored per pair and, with the Eq. 5 viscosity, the
+    /// fluid part of the strain rate summed in the same pass, each pair once
+    /// ([`crate::scatter`]: Σ_j V_j (v_j − v_i) ⊗ ∇W_ij for i and Σ V_i (v_j − v_i) ⊗ ∇W_ij for
+    /// j); [`Simulation::strain_rate`] adds the walls' part once the ghost velocities are
+    /// known. Without surface tension every pass over fluid pairs is symmetric and the
+    /// lists hold only the later neighbours j > i (half the candidates tested); with it the
+    /// surface models need whole lists, and the earlier neighbours are listed too (without
+    /// adding to the strain rate: their pairs add when the earlier particle is passed). Then
+    /// the fluid-wall and wall-fluid lists.
     fn search<K: Kernel>(&mut self) {
         let cell = self.search_cell;
         let with_strain = self.case.numerics.viscosity == Viscosity::Zhang2022;
         let h_uniform = self.h_uniform;
+        let later_only = self.later_only_lists;
         {
             let grid = &self.grid;
             let vol = &self.vol;
-            let Fluid {
-                pos,
-                vel,
-                h,
-                strain,
-                ..
-            } = &mut self.fluid;
-            let (pos, vel, h) = (&*pos, &*vel, &*h);
-            self.nb_fluid
-                .build_with(pos.len(), strain, |i, e, idx, val| {
-                    let (xi, vi, hi) = (pos[i], vel[i], h[i]);
-                    let si = K::scale(hi);
-                    // With one h for all (the usual case) the support test needs no load of h_j.
-                    let uniform = h_uniform == Some(hi);
-                    let s2 = 4.0 * hi * hi;
-                    let (mut axx, mut axy, mut ayx, mut ayy) = (0.0, 0.0, 0.0, 0.0);
-                    for (a, b) in grid.candidate_ranges(xi) {
-                        for j in a..b {
+            let Fluid { pos, vel, h, .. } = &self.fluid;
+            let n = pos.len();
+            let last = |i: usize| grid.last_candidate(pos[i]).max(i);
+            let (block, _) = self.strain_sums.plan(n, last);
+            let chunks = self.nb_fluid.chunks_for(n, block, later_only);
+            self.strain_sums.run_blocks(chunks, last, |i, csr, out| {
+                let (xi, vi, hi, voli) = (pos[i], vel[i], h[i], vol[i]);
+                let si = K::scale(hi);
+                // With one h for all (the usual case) the support test needs no load of h_j.
+                let uniform = h_uniform == Some(hi);
+                let s2 = 4.0 * hi * hi;
+                // Σ_j V_j (v_j − v_i) ⊗ ∇W_ij as [xx, xy, yx, yy]; Eq. 5 is formed from it later.
+                let (mut axx, mut axy, mut ayx, mut ayy) = (0.0, 0.0, 0.0, 0.0);
+                let [below, own, above] = grid.candidate_ranges(xi);
+                macro_rules! scan {
+                    ($range:expr, $later:literal) => {
+                        for j in $range {
                             let rij = xi - pos[j];
-                            let r2 = rij.norm_squared();
+                            let r2 = rij.x.mul_add(rij.x, rij.y * rij.y);
                             let inside = if uniform {
                                 r2 <= s2
                             } else {
                                 let s = hi + h[j]; // 2 h_ij
                                 r2 <= s * s
                             };
-                            if !inside || j == i {
+                            if !inside {
                                 continue;
                             }
                             let fw = if uniform {
@@ -785,27 +880,34 @@ impl Simulation {
                             } else {
                                 pair_grad_factor::<K>(r2.sqrt(), &si, h[j])
                             };
-                            idx.push(j as u32);
-                            val.push(fw);
-                            if with_strain {
-                                // Σ_j V_j (v_j − v_i) ⊗ ∇W_ij; Eq. 5 is formed from it below.
-                                let g = (vol[j] * fw) * rij;
-                                let v = vel[j] - vi;
-                                axx += v.x * g.x;
-                                axy += v.x * g.y;
-                                ayx += v.y * g.x;
-                                ayy += v.y * g.y;
+                            csr.idx.push(j as u32);
+                            csr.val.push(fw);
+                            if $later && with_strain {
+                                let (gx, gy) = (rij.x * fw, rij.y * fw);
+                                let (ux, uy) = (vel[j].x - vi.x, vel[j].y - vi.y);
+                                let t = [ux * gx, ux * gy, uy * gx, uy * gy];
+                                let vj = vol[j];
+                                axx = vj.mul_add(t[0], axx);
+                                axy = vj.mul_add(t[1], axy);
+                                ayx = vj.mul_add(t[2], ayx);
+                                ayy = vj.mul_add(t[3], ayy);
+                                let o = &mut out[j - i];
+                                for (o, t) in o.iter_mut().zip(t) {
+                                    *o = voli.mul_add(t, *o);
+                                }
                             }
                         }
-                    }
-                    let d = axx + ayy;
-                    let (exx, exy, eyy) = (
-                        2.0 * axx - (2.0 / 3.0) * d,
-                        axy + ayx,
-                        2.0 * ayy - (2.0 / 3.0) * d,
-                    );
-                    *e = [exx, exy, eyy];
-                });
+                    };
+                }
+                if !later_only {
+                    scan!(below.0..below.1, false);
+                    scan!(own.0..i, false);
+                }
+                scan!(i + 1..own.1, true);
+                scan!(above.0..above.1, true);
+                csr.end_particle();
+                [axx, axy, ayx, ayy]
+            });
         }
         if self.walls.is_empty() {
             self.nb_wall.build(self.fluid.len(), |_, _| {});
@@ -844,6 +946,7 @@ impl Simulation {
 
     fn update_pressure(&mut self) {
         let phases = &self.phases;
+        let hu = self.case.numerics.pressure_form == PressureForm::HuAdams2006;
         let Fluid {
             p,
             rho,
@@ -854,19 +957,24 @@ impl Simulation {
         let n = rho.len();
         self.sound_speed.resize(n, 0.0);
         self.vol.resize(n, 0.0);
-        self.p_rho2.resize(n, 0.0);
-        // Zero unless the Eq. 5 viscosity fills it (the force pass reads it either way).
-        self.tau.resize(n, [0.0; 3]);
+        self.inv_rho.resize(n, 0.0);
+        self.inv_m.resize(n, 0.0);
+        self.sigma.resize(n, [0.0; 3]);
         p.par_iter_mut()
             .zip(self.sound_speed.par_iter_mut())
-            .zip(self.vol.par_iter_mut().zip(self.p_rho2.par_iter_mut()))
+            .zip(self.vol.par_iter_mut().zip(self.sigma.par_iter_mut()))
+            .zip(self.inv_rho.par_iter_mut().zip(self.inv_m.par_iter_mut()))
             .zip(rho.par_iter().zip(phase.par_iter().zip(mass.par_iter())))
             .with_min_len(2048)
-            .for_each(|(((p, c), (v, pr)), (r, (ph, m)))| {
+            .for_each(|((((p, c), (v, sg)), (ir, im)), (r, (ph, m)))| {
                 let e = &phases[*ph as usize].eos;
                 (*p, *c) = e.pressure_and_sound_speed(*r);
                 *v = m / r;
-                *pr = *p / (r * r);
+                *ir = 1.0 / r;
+                *im = 1.0 / m;
+                // The pressure part of σ (the strain-rate pass adds the viscous part).
+                let pr = if hu { 0.0 } else { -*p * (*ir * *ir) };
+                *sg = [pr, 0.0, pr];
             });
     }
 
@@ -955,10 +1063,11 @@ impl Simulation {
         }
     }
 
-    /// Adds the no-slip walls' part of the Eq. 5 strain rate (ghost velocities, Adami et al.
-    /// 2012) to the fluid part summed in [`Simulation::search`], and forms μ ε̇/ρ² for the
-    /// force pass.
-    fn strain_rate_walls<K: Kernel>(&mut self) {
+    /// The Eq. 5 strain rate: the fluid part summed in [`Simulation::search`], symmetrised,
+    /// plus the no-slip walls' part (ghost velocities, Adami et al. 2012); adds μ ε̇/ρ² to the
+    /// force pass's σ.
+    fn strain_rate<K: Kernel>(&mut self) {
+        let sums = &self.strain_sums;
         let nbw = &self.nb_wall;
         let walls = &self.walls;
         let phases = &self.phases;
@@ -974,11 +1083,17 @@ impl Simulation {
         let (pos, vel, h, rho, phase) = (&*pos, &*vel, &*h, &*rho, &*phase);
         strain
             .par_iter_mut()
-            .zip(self.tau.par_iter_mut())
+            .zip(self.sigma.par_iter_mut())
             .enumerate()
             .with_min_len(1024)
-            .for_each(|(i, (e, tau))| {
-                let [mut exx, mut exy, mut eyy] = *e;
+            .for_each(|(i, (e, sigma))| {
+                let [axx, axy, ayx, ayy] = sums.total(i);
+                let d = axx + ayy;
+                let (mut exx, mut exy, mut eyy) = (
+                    2.0 * axx - (2.0 / 3.0) * d,
+                    axy + ayx,
+                    2.0 * ayy - (2.0 / 3.0) * d,
+                );
                 let nw = nbw.get(i);
                 if !nw.is_empty() {
                     let (xi, vi) = (pos[i], vel[i]);
@@ -996,21 +1111,24 @@ impl Simulation {
                         exy += vol * (vji.x * gw.y + vji.y * gw.x);
                         eyy += vol * (2.0 * vji.y * gw.y - (2.0 / 3.0) * d);
                     }
-                    *e = [exx, exy, eyy];
                 }
+                *e = [exx, exy, eyy];
                 let k = phases[phase[i] as usize].mu / (rho[i] * rho[i]);
-                *tau = [k * exx, k * exy, k * eyy];
+                sigma[0] += k * exx;
+                sigma[1] += k * exy;
+                sigma[2] += k * eyy;
             });
     }
 
+    /// Continuity and momentum (Eq. 4): the fluid-fluid pairs once each, by the symmetric
+    /// pass of [`crate::scatter`], then per particle the wall pairs, gravity, surface
+    /// tension and the buoyancy of Eq. 6.
     fn forces<K: Kernel>(&mut self) {
         let nb = &self.nb_fluid;
         let nbw = &self.nb_wall;
         let walls = &self.walls;
         let nw = walls.len();
         let phases = &self.phases;
-        let cs = &self.sound_speed;
-        let (vol, p_rho2, tau) = (&self.vol, &self.p_rho2, &self.tau);
         let visc = self.case.numerics.viscosity;
         let alpha = self.case.numerics.artificial_viscosity;
         let delta = self.case.numerics.density_diffusion;
@@ -1035,103 +1153,98 @@ impl Simulation {
             drho,
             ..
         } = &mut self.fluid;
-        let (pos, vel, rho, mass, h, p, phase) = (&*pos, &*vel, &*rho, &*mass, &*h, &*p, &*phase);
         let uniform = self.h_uniform.is_some();
         let cols = PairCols {
             pos,
             vel,
             rho,
             mass,
-            vol,
+            vol: &self.vol,
+            inv_rho: &self.inv_rho,
+            inv_m: &self.inv_m,
             h,
             p,
-            p_rho2,
-            c: cs,
-            tau,
+            c: &self.sound_speed,
+            sigma: &self.sigma,
             phase,
             phases,
             alpha,
             g,
         };
-        acc.par_iter_mut()
-            .zip(drho.par_iter_mut())
-            .enumerate()
-            .with_min_len(256)
-            .for_each(|(i, (ai_out, di_out))| {
-                let (xi, vi, rhoi, hi) = (pos[i], vel[i], rho[i], h[i]);
-                let phi = phase[i];
-                let pc = &phases[phi as usize];
-                let mui = pc.mu;
-                let pri = p_rho2[i];
-                let mi = mass[i];
-                let (inv_mi, inv_rho_i, vol_i2) = (1.0 / mi, 1.0 / rhoi, vol[i] * vol[i]);
-                let ci = cs[i];
-                let ti = tau[i];
-                let sci = K::scale(hi);
-                let hydro_k = pc.hydro_k;
-                let (nbl, fws) = nb.get_with(i);
-                let me = PairSelf {
-                    x: xi,
-                    v: vi,
-                    rho: rhoi,
-                    h: hi,
-                    p: p[i],
-                    p_rho2: pri,
-                    c: ci,
-                    tau: ti,
-                    mu: mui,
-                    phase: phi,
-                    inv_m: inv_mi,
-                    inv_rho: inv_rho_i,
-                    vol2: vol_i2,
-                    hydro_k,
-                };
+        // Lists are in increasing index order, so the pairs with j > i are a suffix.
+        let later = |i: usize| {
+            let (nbl, fws) = nb.get_with(i);
+            let k = nbl.partition_point(|&j| (j as usize) < i);
+            (&nbl[k..], &fws[k..])
+        };
+        self.pair_sums.run(
+            pos.len(),
+            |i| nb.get(i).last().map_or(i, |&j| (j as usize).max(i)),
+            |i, out| {
+                let (nbl, fws) = later(i);
+                let me = cols.me(i);
                 macro_rules! pairs {
                     ($hu:literal, $zv:literal) => {
                         if uniform {
-                            fluid_pairs::<$hu, $zv, true>(&cols, &me, nbl, fws)
+                            fluid_pairs::<$hu, $zv, true>(&cols, &me, nbl, fws, i, out)
                         } else {
-                            fluid_pairs::<$hu, $zv, false>(&cols, &me, nbl, fws)
+                            fluid_pairs::<$hu, $zv, false>(&cols, &me, nbl, fws, i, out)
                         }
                     };
                 }
-                let (mut ai, mut di, diff) = match (form, visc) {
+                match (form, visc) {
                     (PressureForm::Zhang2022, Viscosity::Zhang2022) => pairs!(false, true),
                     (PressureForm::Zhang2022, Viscosity::Morris1997) => pairs!(false, false),
                     (PressureForm::HuAdams2006, Viscosity::Zhang2022) => pairs!(true, true),
                     (PressureForm::HuAdams2006, Viscosity::Morris1997) => pairs!(true, false),
-                };
-                for &w in nbw.get(i) {
-                    let w = w as usize;
-                    let riw = xi - walls.pos[w];
-                    let r2 = riw.norm_squared();
-                    let fw = K::grad_factor_at(r2.sqrt(), &sci);
-                    let gw = riw * fw;
-                    let rhow = walls.rho[phi as usize * nw + w];
-                    let vw = walls.volume[w];
-                    let mw = rhow * vw;
-                    di += vw * (vi - walls.vel[w]).dot(&gw);
-                    match form {
-                        PressureForm::Zhang2022 => {
-                            ai -= mw * (pri + walls.p[w] / (rhow * rhow)) * gw;
+                }
+            },
+        );
+        let sums = &self.pair_sums;
+        acc.par_iter_mut()
+            .zip(drho.par_iter_mut())
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(i, (ai_out, di_out))| {
+                let [ax, ay, mut di, diff] = sums.total(i);
+                let mut ai = V2::new(ax, ay);
+                let me = cols.me(i);
+                let (xi, vi, rhoi, hi, phi, mui, mi) =
+                    (me.x, me.v, me.rho, me.h, me.phase, me.mu, me.m);
+                let nwl = nbw.get(i);
+                if !nwl.is_empty() {
+                    let sci = K::scale(hi);
+                    for &w in nwl {
+                        let w = w as usize;
+                        let riw = xi - walls.pos[w];
+                        let r2 = riw.norm_squared();
+                        let fw = K::grad_factor_at(r2.sqrt(), &sci);
+                        let gw = riw * fw;
+                        let rhow = walls.rho[phi as usize * nw + w];
+                        let vw = walls.volume[w];
+                        let mw = rhow * vw;
+                        di += vw * (vi - walls.vel[w]).dot(&gw);
+                        match form {
+                            PressureForm::Zhang2022 => {
+                                ai -= mw * (me.p_rho2 + walls.p[w] / (rhow * rhow)) * gw;
+                            }
+                            PressureForm::HuAdams2006 => {
+                                let pij = (rhow * me.p + rhoi * walls.p[w]) / (rhoi + rhow);
+                                ai -= (me.vol2 + vw * vw) * pij / mi * gw;
+                            }
                         }
-                        PressureForm::HuAdams2006 => {
-                            let vi = vol[i];
-                            let pij = (rhow * p[i] + rhoi * walls.p[w]) / (rhoi + rhow);
-                            ai -= (vi * vi + vw * vw) * pij / mi * gw;
+                        if walls.no_slip[w] && mui > 0.0 {
+                            let k = 2.0 * mui / (rhoi * rhow) * (r2 * fw) / (r2 + 0.01 * hi * hi);
+                            ai += mw * k * (vi - walls.ghost_vel[w]);
                         }
-                    }
-                    if walls.no_slip[w] && mui > 0.0 {
-                        let k = 2.0 * mui / (rhoi * rhow) * (r2 * fw) / (r2 + 0.01 * hi * hi);
-                        ai += mw * k * (vi - walls.ghost_vel[w]);
-                    }
-                    if alpha > 0.0 {
-                        let viw = vi - walls.vel[w];
-                        let vr = viw.dot(&riw);
-                        if vr < 0.0 {
-                            let muij = hi * vr / (r2 + 0.01 * hi * hi);
-                            let pij = -alpha * ci * muij / (0.5 * (rhoi + rhow));
-                            ai -= mw * pij * gw;
+                        if alpha > 0.0 {
+                            let viw = vi - walls.vel[w];
+                            let vr = viw.dot(&riw);
+                            if vr < 0.0 {
+                                let muij = hi * vr / (r2 + 0.01 * hi * hi);
+                                let pij = -alpha * me.c * muij / (0.5 * (rhoi + rhow));
+                                ai -= mw * pij * gw;
+                            }
                         }
                     }
                 }
@@ -1145,7 +1258,7 @@ impl Simulation {
                     }
                 }
                 *ai_out = ai;
-                *di_out = rhoi * di + delta * hi * pc.c0 * diff;
+                *di_out = rhoi * di + delta * hi * phases[phi as usize].c0 * diff;
             });
     }
 
@@ -1188,7 +1301,10 @@ impl Simulation {
         })
     }
 
-    /// Fluid-fluid neighbour lists of the current step (for probes and surface models).
+    /// Fluid-fluid neighbour lists of the current step (for probes and surface models): each
+    /// list in increasing order, holding every neighbour when the case has surface tension
+    /// and only the later ones (j > i) when it has not ([`ChunkedLists::later_only`] says
+    /// which); a probe that looks at pairs from both ends works with either.
     pub fn fluid_neighbours(&self) -> &ChunkedLists {
         &self.nb_fluid
     }

@@ -125,6 +125,20 @@ fn hydrostatic_tank_holds_water() {
 }
 
 fn free_block(kernel: &str, viscosity: &str) -> Case {
+    free_block_with(kernel, viscosity, "")
+}
+
+/// With surface tension the fluid lists are whole (the surface models need them); without,
+/// they hold only the later neighbours j > i.
+fn free_block_with_surface_tension(kernel: &str, viscosity: &str) -> Case {
+    free_block_with(
+        kernel,
+        viscosity,
+        "[physics.surface_tension]\nmodel = \"zhang2022\"\nsigma = 0.01\n",
+    )
+}
+
+fn free_block_with(kernel: &str, viscosity: &str, extra: &str) -> Case {
     let text = format!(
         r#"
 version = 1
@@ -159,6 +173,7 @@ density_diffusion = 0.1
 end = 1.0
 output_interval = 1.0
 step = {{ mode = "fixed", dt = 1.0e-3 }}
+{extra}
 "#
     );
     Case::from_toml_str(&text, "momentum.toml", &[]).unwrap()
@@ -215,15 +230,22 @@ fn total_momentum_is_conserved_to_round_off() {
     }
 }
 
-/// The neighbour search is also the strain-rate pass and stores ∇W_ij/r_ij per pair: its
-/// lists must equal brute force, its values the kernel, and its strain rate the Eq. 5 sum
-/// written out directly, for every kernel, with fixed and variable h.
+/// The neighbour search is also the strain-rate pass (each pair once, scattered to both
+/// sides) and stores ∇W_ij/r_ij per pair: its lists must equal brute force (only the later
+/// neighbours without surface tension, all with it), its values the kernel, and its strain
+/// rate the Eq. 5 sum written out directly, for every kernel, with fixed and variable h;
+/// 2,500 particles, so the pass runs in two blocks.
 #[test]
 fn fused_search_equals_brute_force_and_the_kernel() {
     use rand::{Rng, SeedableRng};
     for kernel in KernelKind::ALL {
-        for variable in [false, true] {
-            let mut case = free_block(kernel.name(), "zhang2022");
+        for (variable, whole) in [(false, false), (true, false), (false, true), (true, true)] {
+            let mut case = if whole {
+                free_block_with_surface_tension(kernel.name(), "zhang2022")
+            } else {
+                free_block(kernel.name(), "zhang2022")
+            };
+            case.numerics.dx = 0.02;
             if !variable {
                 case.numerics.smoothing_length = solver::case::SmoothingLength::Fixed;
             }
@@ -236,19 +258,28 @@ fn fused_search_equals_brute_force_and_the_kernel() {
                 sim.step().unwrap();
             }
             let f = &sim.fluid;
+            assert!(f.len() > 2100, "{} particles: one block only", f.len());
             let oracle = solver::neighbours::brute_force(&f.pos, &f.h);
             let nb = sim.fluid_neighbours();
+            assert_eq!(nb.later_only(), !whole);
             let scale = kernel.grad_factor(f.h[0], f.h[0]).abs();
             let mut pairs = 0;
             for i in 0..f.len() {
                 let (js, vals) = nb.get_with(i);
-                let mut got = js.to_vec();
-                got.sort_unstable();
-                assert_eq!(
-                    got, oracle[i],
-                    "{kernel:?} variable h {variable}: particle {i}"
+                assert!(
+                    js.windows(2).all(|w| w[0] < w[1]),
+                    "list of {i} not increasing"
                 );
-                let (mut e, mut size) = ([0.0; 3], 0.0);
+                let want_js: Vec<u32> = oracle[i]
+                    .iter()
+                    .copied()
+                    .filter(|&j| whole || j as usize > i)
+                    .collect();
+                assert_eq!(
+                    js,
+                    &want_js[..],
+                    "{kernel:?} variable h {variable} whole {whole}: particle {i}"
+                );
                 for (&j, &val) in js.iter().zip(vals) {
                     let j = j as usize;
                     let rij = f.pos[i] - f.pos[j];
@@ -257,7 +288,13 @@ fn fused_search_equals_brute_force_and_the_kernel() {
                         (val - want).abs() <= 1e-12 * (want.abs() + scale),
                         "{kernel:?}: pair ({i}, {j}) {val} vs {want}"
                     );
-                    let (gw, v, vol) = (rij * want, f.vel[j] - f.vel[i], f.mass[j] / f.rho[j]);
+                }
+                let (mut e, mut size) = ([0.0; 3], 0.0);
+                for &j in &oracle[i] {
+                    let j = j as usize;
+                    let rij = f.pos[i] - f.pos[j];
+                    let w = kernel.grad_factor(rij.norm(), 0.5 * (f.h[i] + f.h[j]));
+                    let (gw, v, vol) = (rij * w, f.vel[j] - f.vel[i], f.mass[j] / f.rho[j]);
                     let d = v.dot(&gw);
                     let t = [
                         vol * (2.0 * v.x * gw.x - (2.0 / 3.0) * d),
@@ -280,6 +317,136 @@ fn fused_search_equals_brute_force_and_the_kernel() {
                 }
             }
             assert!(pairs > 10 * f.len(), "only {pairs} pairs");
+        }
+    }
+}
+
+/// The symmetric force pass (each fluid pair once, scattered to both sides) against Eqs.
+/// 4-5 written out one particle at a time, with every term on: two phases, random
+/// velocities and densities, gravity (for the δ-SPH hydrostatic part), both pressure forms,
+/// both viscous models, fixed and variable h, every kernel, and with surface tension (whole
+/// neighbour lists) and without (later neighbours only); 2,500 particles, so the pass runs
+/// in two blocks.
+#[test]
+fn symmetric_forces_equal_the_equations_written_out() {
+    use rand::{Rng, SeedableRng};
+    use solver::case::{PressureForm, SmoothingLength};
+    for kernel in KernelKind::ALL {
+        for visc in ["zhang2022", "morris1997"] {
+            for form in [PressureForm::Zhang2022, PressureForm::HuAdams2006] {
+                for (variable, whole) in
+                    [(false, false), (true, false), (false, true), (true, true)]
+                {
+                    let mut case = if whole {
+                        free_block_with_surface_tension(kernel.name(), visc)
+                    } else {
+                        free_block(kernel.name(), visc)
+                    };
+                    case.numerics.dx = 0.02;
+                    case.numerics.pressure_form = form;
+                    case.physics.gravity = [0.0, -9.81];
+                    if !variable {
+                        case.numerics.smoothing_length = SmoothingLength::Fixed;
+                    }
+                    let mut sim = Simulation::new(&case).unwrap();
+                    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+                    for (v, r) in sim.fluid.vel.iter_mut().zip(sim.fluid.rho.iter_mut()) {
+                        *v = V2::new(rng.gen_range(-0.2..0.2), rng.gen_range(-0.2..0.2));
+                        *r *= 1.0 + rng.gen_range(-0.01..0.01);
+                    }
+                    sim.compute_derivatives();
+                    let f = &sim.fluid;
+                    let (alpha, delta) = (
+                        case.numerics.artificial_viscosity,
+                        case.numerics.density_diffusion,
+                    );
+                    let g = V2::from(case.physics.gravity);
+                    let zv = visc == "zhang2022";
+                    let oracle = solver::neighbours::brute_force(&f.pos, &f.h);
+                    assert!(f.len() > 2100, "{} particles: one block only", f.len());
+                    for i in 0..f.len() {
+                        let ph_i = &sim.phases[f.phase[i] as usize];
+                        let tau = |k: usize| {
+                            let mu = sim.phases[f.phase[k] as usize].mu;
+                            f.strain[k].map(|e| mu * e / (f.rho[k] * f.rho[k]))
+                        };
+                        let (mut a, mut d, mut diff) = (V2::zeros(), 0.0, 0.0);
+                        // Σ of the magnitudes of the terms: the scale of round-off.
+                        let (mut size, mut d_size, mut diff_size) = (0.0, 0.0, 0.0);
+                        for &j in &oracle[i] {
+                            let j = j as usize;
+                            let ph_j = &sim.phases[f.phase[j] as usize];
+                            let r = f.pos[i] - f.pos[j];
+                            let hij = 0.5 * (f.h[i] + f.h[j]);
+                            let gw = r * kernel.grad_factor(r.norm(), hij);
+                            let v = f.vel[i] - f.vel[j];
+                            let (mj, vj) = (f.mass[j], f.mass[j] / f.rho[j]);
+                            let den = r.norm_squared() + 0.01 * hij * hij;
+                            d += vj * v.dot(&gw);
+                            d_size += (vj * v.dot(&gw)).abs();
+                            let mut t = match form {
+                                PressureForm::Zhang2022 => {
+                                    -mj * (f.p[i] / (f.rho[i] * f.rho[i])
+                                        + f.p[j] / (f.rho[j] * f.rho[j]))
+                                        * gw
+                                }
+                                PressureForm::HuAdams2006 => {
+                                    let vi = f.mass[i] / f.rho[i];
+                                    let pij = (f.rho[j] * f.p[i] + f.rho[i] * f.p[j])
+                                        / (f.rho[i] + f.rho[j]);
+                                    -(vi * vi + vj * vj) * pij / f.mass[i] * gw
+                                }
+                            };
+                            if v.dot(&r) < 0.0 {
+                                let mu_ij = hij * v.dot(&r) / den;
+                                let c_ij = 0.5 * (sim.sound_speed[i] + sim.sound_speed[j]);
+                                let pi_ij = -alpha * c_ij * mu_ij / (0.5 * (f.rho[i] + f.rho[j]));
+                                t -= mj * pi_ij * gw;
+                            }
+                            if zv {
+                                let (ti, tj) = (tau(i), tau(j));
+                                let s = [ti[0] + tj[0], ti[1] + tj[1], ti[2] + tj[2]];
+                                t += mj
+                                    * V2::new(s[0] * gw.x + s[1] * gw.y, s[1] * gw.x + s[2] * gw.y);
+                            } else {
+                                t += mj * (ph_i.mu + ph_j.mu) / (f.rho[i] * f.rho[j]) * r.dot(&gw)
+                                    / den
+                                    * v;
+                            }
+                            a += t;
+                            size += t.norm();
+                            if f.phase[i] == f.phase[j] {
+                                let rho_h = ph_i.hydro_k * g.dot(&(f.pos[j] - f.pos[i]));
+                                let psi =
+                                    vj * 2.0 * (f.rho[j] - f.rho[i] - rho_h) * (-r.dot(&gw)) / den;
+                                diff += psi;
+                                diff_size += psi.abs();
+                            }
+                        }
+                        a += g;
+                        if whole {
+                            a += sim.surface.accel[i];
+                            size += sim.surface.accel[i].norm();
+                        }
+                        let k_diff = delta * f.h[i] * ph_i.c0;
+                        let drho = f.rho[i] * d + k_diff * diff;
+                        let drho_size = f.rho[i] * d_size + k_diff * diff_size;
+                        let what = format!(
+                            "{kernel:?} {visc} {form:?} variable h {variable} whole lists {whole}: particle {i}"
+                        );
+                        assert!(
+                            (f.acc[i] - a).norm() <= 1e-10 * (size + g.norm()),
+                            "{what}: a {} vs {a}",
+                            f.acc[i]
+                        );
+                        assert!(
+                            (f.drho[i] - drho).abs() <= 1e-10 * drho_size,
+                            "{what}: dρ/dt {} vs {drho}",
+                            f.drho[i]
+                        );
+                    }
+                }
+            }
         }
     }
 }
@@ -331,8 +498,13 @@ fn zhang2022_kernel_tank_pressure_is_too_high_by_its_moment_deficit() {
 #[test]
 fn one_and_two_threads_give_bitwise_identical_states() {
     for case in [
-        tank("zhang2022", 1.3, 0.01, 1.0),
-        free_block("wendland_c2", "zhang2022"),
+        // 6,400 and 2,500 particles: several blocks of the symmetric force pass.
+        tank("zhang2022", 1.3, 0.005, 1.0),
+        {
+            let mut c = free_block("wendland_c2", "zhang2022");
+            c.numerics.dx = 0.02;
+            c
+        },
     ] {
         let a = run_with_threads(&case, 1, 150);
         let b = run_with_threads(&case, 2, 150);

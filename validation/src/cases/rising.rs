@@ -261,16 +261,21 @@ impl Observer for Rising {
             self.finished = true;
         }
         if let Some((lb, ub)) = self.pair {
-            // Smallest distance between a particle of one bubble and one of the other, in Δx.
+            // Smallest distance between a particle of one bubble and one of the other, in Δx,
+            // over the neighbour pairs (each pair is looked at from both ends, so this holds
+            // whether the lists hold every neighbour or only the later ones).
             let nb = sim.fluid_neighbours();
+            let gas_block = |k: usize| (f.phase[k] == self.gas).then_some(f.block[k]);
             let mut gap = f64::INFINITY;
             for i in 0..f.len() {
-                if f.phase[i] != self.gas || f.block[i] != lb {
+                let Some(bi) = gas_block(i) else { continue };
+                if bi != lb && bi != ub {
                     continue;
                 }
                 for &j in nb.get(i) {
                     let j = j as usize;
-                    if f.phase[j] == self.gas && f.block[j] == ub {
+                    let bj = gas_block(j);
+                    if (bi == lb && bj == Some(ub)) || (bi == ub && bj == Some(lb)) {
                         gap = gap.min((f.pos[i] - f.pos[j]).norm() / self.dx);
                     }
                 }
