@@ -1041,6 +1041,7 @@ impl Simulation {
             Some(SurfaceTension::Zhang2022(p)) => zhang2022::compute::<K>(
                 p,
                 &self.fluid,
+                &self.vol,
                 &self.nb_fluid,
                 &self.nb_wall,
                 &self.walls,

@@ -148,6 +148,13 @@ fn bump(r: f64, h: f64) -> f64 {
     }
 }
 
+/// [`bump`] from r² and 1/(2h)² (no square root, no division).
+#[inline(always)]
+fn bump_sq(r2: f64, inv_4h2: f64) -> f64 {
+    let t = (1.0 - r2 * inv_4h2).max(0.0);
+    t * t
+}
+
 /// Position divergence −Σ_j V_j r_ij·∇_iW_ij of a particle in a full square lattice of
 /// spacing dx with h = η dx (2 in the continuum for a kernel that vanishes at its edge).
 pub fn full_lattice_divergence<K: Kernel>(dx: f64, eta: f64) -> f64 {
@@ -183,10 +190,13 @@ pub struct Scratch {
     grid: CellGrid,
 }
 
-/// Runs the model: fills `state` for the current particle order.
+/// Runs the model: fills `state` for the current particle order. `nb` are the whole
+/// fluid lists with ∇W_ij/r_ij stored per pair, `vol` each particle's m/ρ.
+#[allow(clippy::too_many_arguments)]
 pub fn compute<K: Kernel>(
     prm: &Params,
     fluid: &Fluid,
+    vol: &[f64],
     nb: &ChunkedLists,
     nbw: &ChunkedLists,
     walls: &Walls,
@@ -195,6 +205,10 @@ pub fn compute<K: Kernel>(
     scratch: &mut Scratch,
 ) {
     let n = fluid.len();
+    assert!(
+        !nb.later_only(),
+        "the surface model needs whole neighbour lists"
+    );
     state.reset(n);
     scratch.lighter.clear();
     scratch.lighter.resize(n, V2::zeros());
@@ -220,7 +234,8 @@ pub fn compute<K: Kernel>(
             let mut grad = V2::zeros();
             let mut div = 0.0;
             let mut kernel_sum = V2::zeros();
-            for &j in nb.get(i) {
+            let (js, fws) = nb.get_with(i);
+            for (&j, &fw) in js.iter().zip(fws) {
                 let j = j as usize;
                 let d = pos[j] - xi;
                 let r2 = d.norm_squared();
@@ -228,17 +243,16 @@ pub fn compute<K: Kernel>(
                     other = true;
                 }
                 grad += d * (rhoi - rho[j]);
-                let r = r2.sqrt();
-                let fw = K::grad_factor(r, 0.5 * (hi + h[j]));
-                let vj = mass[j] / rho[j];
+                let vj = vol[j];
                 div -= vj * fw * r2;
                 kernel_sum += vj * fw * (-d);
             }
+            let si = K::scale(hi);
             for &w in nbw.get(i) {
                 let w = w as usize;
                 let d = walls.pos[w] - xi;
                 let r2 = d.norm_squared();
-                let fw = K::grad_factor(r2.sqrt(), hi);
+                let fw = K::grad_factor_at(r2.sqrt(), &si);
                 div -= walls.volume[w] * fw * r2;
                 kernel_sum += walls.volume[w] * fw * (-d);
             }
@@ -416,7 +430,7 @@ pub fn compute<K: Kernel>(
         }
     }
     if prm.spreading == Spreading::Kernel {
-        spread(fluid, nb, state, scratch);
+        spread(fluid, vol, nb, state, scratch);
     }
 }
 
@@ -482,45 +496,62 @@ fn smooth_curvature(
 }
 
 /// Conservative spreading of F_j = m_j a_j: F̃_i = Σ_{j ∈ N(i) ∪ {i}} F_j V_i w_ij / S_j,
-/// S_j = Σ_{k ∈ N(j) ∪ {j}} V_k w_jk.
-fn spread(fluid: &Fluid, nb: &ChunkedLists, state: &mut SurfaceState, scratch: &mut Scratch) {
+/// S_j = Σ_{k ∈ N(j) ∪ {j}} V_k w_jk (needed, and computed, only where F_j ≠ 0).
+fn spread(
+    fluid: &Fluid,
+    vol: &[f64],
+    nb: &ChunkedLists,
+    state: &mut SurfaceState,
+    scratch: &mut Scratch,
+) {
     let n = fluid.len();
-    let Fluid {
-        pos, rho, mass, h, ..
-    } = fluid;
+    let Fluid { pos, mass, h, .. } = fluid;
+    // w_ij = bump(r_ij, h_ij) = (1 − r²/(2 h_ij)²)², h_ij = (h_i + h_j)/2.
+    let inv_4h2 = |i: usize, j: usize| {
+        let s = h[i] + h[j]; // 2 h_ij
+        1.0 / (s * s)
+    };
     scratch.spread_norm.clear();
     scratch.spread_norm.resize(n, 0.0);
     scratch.force.clear();
     scratch
         .force
         .extend(state.accel.iter().zip(mass).map(|(a, m)| *a * *m));
+    let force = &scratch.force;
     scratch
         .spread_norm
         .par_iter_mut()
         .enumerate()
         .with_min_len(256)
         .for_each(|(j, s)| {
-            let mut acc = mass[j] / rho[j];
+            if force[j] == V2::zeros() {
+                return;
+            }
+            let mut acc = vol[j];
             for &k in nb.get(j) {
                 let k = k as usize;
-                acc += mass[k] / rho[k] * bump((pos[j] - pos[k]).norm(), 0.5 * (h[j] + h[k]));
+                acc += vol[k] * bump_sq((pos[j] - pos[k]).norm_squared(), inv_4h2(j, k));
             }
             *s = acc;
         });
-    let (norm, force) = (&scratch.spread_norm, &scratch.force);
+    let norm = &scratch.spread_norm;
     state
         .accel
         .par_iter_mut()
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, a)| {
-            let vi = mass[i] / rho[i];
-            let mut f = force[i] * vi / norm[i];
+            let vi = vol[i];
+            let mut f = if force[i] != V2::zeros() {
+                force[i] * vi / norm[i]
+            } else {
+                V2::zeros()
+            };
             for &j in nb.get(i) {
                 let j = j as usize;
                 if force[j] != V2::zeros() {
-                    f += force[j] * vi * bump((pos[i] - pos[j]).norm(), 0.5 * (h[i] + h[j]))
-                        / norm[j];
+                    let w = bump_sq((pos[i] - pos[j]).norm_squared(), inv_4h2(i, j));
+                    f += force[j] * vi * w / norm[j];
                 }
             }
             *a = f / mass[i];
