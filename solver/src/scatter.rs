@@ -20,9 +20,13 @@ use rayon::prelude::*;
 /// Four sums per particle (the force pass's a_x, a_y, Σ V_j v_ij·∇W_ij and the δ-SPH sum).
 pub type Acc4 = [f64; 4];
 
-/// The shortest block, in particles: long enough that the spill (about one row of cells)
-/// is a fraction of the block, short enough for a dozen blocks at 30,000 particles.
-pub const MIN_BLOCK: usize = 2048;
+/// The longest block chosen when the reach does not ask for more, in particles: long
+/// enough that the spill (about one row of cells) is a fraction of the block, short enough
+/// for a dozen blocks at 30,000 particles.
+pub const MAX_BLOCK: usize = 2048;
+
+/// The shortest block, in particles.
+pub const MIN_BLOCK: usize = 64;
 
 /// Per-block buffers of a symmetric pair pass (see the module doc).
 #[derive(Debug, Clone, Default)]
@@ -35,8 +39,10 @@ pub struct BlockScatter {
 
 impl BlockScatter {
     /// Chooses the blocks for a pass over `n` particles in which particle i writes no index
-    /// beyond `last(i)`: returns (particles per block, number of blocks). A multiple of 256
-    /// and at least [`MIN_BLOCK`], decided by `n` and `last` alone.
+    /// beyond `last(i)`: returns (particles per block, number of blocks). About n/16
+    /// particles (so that threads have blocks to share even in small cases), between
+    /// [`MIN_BLOCK`] and [`MAX_BLOCK`], but never shorter than the farthest reach + 1; a
+    /// multiple of 64; decided by `n` and `last` alone.
     pub fn plan(&mut self, n: usize, last: impl Fn(usize) -> usize + Sync) -> (usize, usize) {
         let reach = (0..n)
             .into_par_iter()
@@ -44,7 +50,10 @@ impl BlockScatter {
             .map(|i| last(i).saturating_sub(i))
             .max()
             .unwrap_or(0);
-        let block = MIN_BLOCK.max((reach + 1).next_multiple_of(256));
+        let block = (n / 16)
+            .clamp(MIN_BLOCK, MAX_BLOCK)
+            .max(reach + 1)
+            .next_multiple_of(64);
         let nblocks = n.div_ceil(block);
         if self.bufs.len() < nblocks {
             self.bufs.resize_with(nblocks, Vec::new);
@@ -99,6 +108,15 @@ impl BlockScatter {
         // A vector of a zero-sized type does not allocate.
         let mut units = vec![(); nblocks];
         self.run_blocks(&mut units, last, |i, _, out| pair(i, out));
+    }
+
+    /// Number of blocks of the last pass.
+    pub fn blocks(&self) -> usize {
+        if self.block == 0 {
+            0
+        } else {
+            self.n.div_ceil(self.block)
+        }
     }
 
     /// The sums of particle k after [`BlockScatter::run`].

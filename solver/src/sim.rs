@@ -1172,10 +1172,16 @@ impl Simulation {
             alpha,
             g,
         };
-        // Lists are in increasing index order, so the pairs with j > i are a suffix.
+        // Lists are in increasing index order, so the pairs with j > i are a suffix (all of
+        // it when the lists hold only the later neighbours).
+        let later_only = nb.later_only();
         let later = |i: usize| {
             let (nbl, fws) = nb.get_with(i);
-            let k = nbl.partition_point(|&j| (j as usize) < i);
+            let k = if later_only {
+                0
+            } else {
+                nbl.partition_point(|&j| (j as usize) < i)
+            };
             (&nbl[k..], &fws[k..])
         };
         self.pair_sums.run(
@@ -1308,6 +1314,11 @@ impl Simulation {
     /// which); a probe that looks at pairs from both ends works with either.
     pub fn fluid_neighbours(&self) -> &ChunkedLists {
         &self.nb_fluid
+    }
+
+    /// Blocks of the last symmetric force pass ([`crate::scatter`]; for tests).
+    pub fn pair_blocks(&self) -> usize {
+        self.pair_sums.blocks()
     }
 
     /// The kernel in use.

@@ -234,7 +234,7 @@ fn total_momentum_is_conserved_to_round_off() {
 /// sides) and stores ∇W_ij/r_ij per pair: its lists must equal brute force (only the later
 /// neighbours without surface tension, all with it), its values the kernel, and its strain
 /// rate the Eq. 5 sum written out directly, for every kernel, with fixed and variable h;
-/// 2,500 particles, so the pass runs in two blocks.
+/// 2,500 particles, so the pass runs in several blocks.
 #[test]
 fn fused_search_equals_brute_force_and_the_kernel() {
     use rand::{Rng, SeedableRng};
@@ -258,7 +258,7 @@ fn fused_search_equals_brute_force_and_the_kernel() {
                 sim.step().unwrap();
             }
             let f = &sim.fluid;
-            assert!(f.len() > 2100, "{} particles: one block only", f.len());
+            assert!(sim.pair_blocks() >= 4, "{} blocks only", sim.pair_blocks());
             let oracle = solver::neighbours::brute_force(&f.pos, &f.h);
             let nb = sim.fluid_neighbours();
             assert_eq!(nb.later_only(), !whole);
@@ -326,7 +326,7 @@ fn fused_search_equals_brute_force_and_the_kernel() {
 /// velocities and densities, gravity (for the δ-SPH hydrostatic part), both pressure forms,
 /// both viscous models, fixed and variable h, every kernel, and with surface tension (whole
 /// neighbour lists) and without (later neighbours only); 2,500 particles, so the pass runs
-/// in two blocks.
+/// in several blocks.
 #[test]
 fn symmetric_forces_equal_the_equations_written_out() {
     use rand::{Rng, SeedableRng};
@@ -363,7 +363,7 @@ fn symmetric_forces_equal_the_equations_written_out() {
                     let g = V2::from(case.physics.gravity);
                     let zv = visc == "zhang2022";
                     let oracle = solver::neighbours::brute_force(&f.pos, &f.h);
-                    assert!(f.len() > 2100, "{} particles: one block only", f.len());
+                    assert!(sim.pair_blocks() >= 4, "{} blocks only", sim.pair_blocks());
                     for i in 0..f.len() {
                         let ph_i = &sim.phases[f.phase[i] as usize];
                         let tau = |k: usize| {
@@ -498,7 +498,7 @@ fn zhang2022_kernel_tank_pressure_is_too_high_by_its_moment_deficit() {
 #[test]
 fn one_and_two_threads_give_bitwise_identical_states() {
     for case in [
-        // 6,400 and 2,500 particles: several blocks of the symmetric force pass.
+        // 6,400 and 2,500 particles: several blocks of the symmetric passes.
         tank("zhang2022", 1.3, 0.005, 1.0),
         {
             let mut c = free_block("wendland_c2", "zhang2022");
@@ -508,6 +508,7 @@ fn one_and_two_threads_give_bitwise_identical_states() {
     ] {
         let a = run_with_threads(&case, 1, 150);
         let b = run_with_threads(&case, 2, 150);
+        assert!(a.pair_blocks() >= 4, "{} blocks only", a.pair_blocks());
         assert_eq!(a.time.to_bits(), b.time.to_bits());
         assert_eq!(a.fluid.id, b.fluid.id);
         let bits = |v: &[V2]| {
