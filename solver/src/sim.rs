@@ -217,6 +217,8 @@ impl PairCols<'_> {
 /// continuity V_j v·g and V_i v·g; the pressure and Π_ij terms −m_j s g and +m_i s g
 /// (Hu & Adams: ∓(V_i² + V_j²) p̃_ij g/m); the Eq. 5 stress +m_j S g and −m_i S g with
 /// S = μ_i ε̇_i/ρ_i² + μ_j ε̇_j/ρ_j²; Morris +m_j K v and −m_i K v; δ-SPH +V_j ψ and −V_i ψ.
+/// In the paper's pressure form the pressure, Π_ij and Eq. 5 terms are one, ±m (σ_i + σ_j −
+/// Π_ij I)·g, with the per-particle σ = μ ε̇/ρ² − (p/ρ²) I.
 #[inline(always)]
 fn fluid_pairs<const HU: bool, const ZV: bool, const UH: bool>(
     c: &PairCols,
