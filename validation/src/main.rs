@@ -180,6 +180,21 @@ fn job_for(name: &str, c: &Common) -> Result<Job<'static>, Box<CaseResult>> {
     )))
 }
 
+/// Writes `text` to standard output. A reader that has gone away (`validation list | head`)
+/// ends the program quietly with success, as other command-line tools do, instead of the
+/// panic of `println!`; any other failure to write is an error (exit code 2).
+fn emit(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to standard output: {e}");
+        std::process::exit(2);
+    }
+}
+
 fn print_result(r: &CaseResult) {
     let passed = r.checks.iter().filter(|c| c.pass).count();
     let what = match r.status {
@@ -313,7 +328,7 @@ fn bench(a: BenchArgs) -> ExitCode {
         "dx": case.numerics.dx,
         "stage_seconds": sim.stage_seconds(),
     });
-    println!("{out}");
+    emit(&format!("{out}\n"));
     ExitCode::SUCCESS
 }
 
@@ -357,18 +372,23 @@ fn main() -> ExitCode {
     }
     match cli.command {
         Command::List => {
-            println!("profiles: quick (tests), standard (default), paper (the paper's resolution)");
+            use std::fmt::Write;
+            let mut text = String::from(
+                "profiles: quick (tests), standard (default), paper (the paper's resolution)\n",
+            );
             for r in cases::registry() {
-                println!("{:<36} {}", r.name, r.summary);
+                let _ = writeln!(text, "{:<36} {}", r.name, r.summary);
             }
             for d in cases::derived() {
-                println!(
+                let _ = writeln!(
+                    text,
                     "{:<36} {} (derived from {})",
                     d.name,
                     d.summary,
                     d.inputs.join(", ")
                 );
             }
+            emit(&text);
             ExitCode::SUCCESS
         }
         Command::Run(a) => {
@@ -417,7 +437,7 @@ fn main() -> ExitCode {
             let html = a.html.unwrap_or_else(|| a.new.join("compare.html"));
             match validation::compare::compare(&a.base, &a.new, &html) {
                 Ok((text, _)) => {
-                    print!("{text}");
+                    emit(&text);
                     eprintln!("comparison page: {}", html.display());
                     ExitCode::SUCCESS
                 }

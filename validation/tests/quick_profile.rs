@@ -242,3 +242,26 @@ fn a_bad_set_value_is_an_error_result_naming_the_key() {
         "{stderr}"
     );
 }
+
+/// Output to a reader that has gone away (`validation list | head`) ends the program quietly
+/// with success: no panic, nothing on standard error. The pipe's read end is closed before
+/// the program starts, so every write fails with a broken pipe.
+#[test]
+fn a_closed_output_pipe_ends_the_program_quietly() {
+    for args in [
+        vec!["list"],
+        vec!["bench", "--particles", "500", "--steps", "2"],
+    ] {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let o = Command::new(env!("CARGO_BIN_EXE_validation"))
+            .args(&args)
+            .stdout(writer)
+            .stderr(std::process::Stdio::piped())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{args:?}: {:?} {stderr}", o.status);
+        assert!(stderr.is_empty(), "{args:?}: {stderr}");
+    }
+}
