@@ -34,7 +34,9 @@ impl Tait {
     }
 
     /// (ρ/ρ0)^γ: by repeated multiplication when γ is a whole number up to 16 (γ = 7 in
-    /// every case here; a few times faster than `powf`, within a few ulp of it).
+    /// every case here), within 4 ulp of `powf` for γ = 7
+    /// (`ratio_pow_is_within_4_ulp_of_powf`); with it the EOS-and-walls stage of the 30k
+    /// dam-break bench went from 0.087 to 0.053 s (A/B best of 4, session 3, commit 65638e8).
     #[inline(always)]
     fn ratio_pow(&self, rho: f64) -> f64 {
         let x = rho / self.rho0;
@@ -46,10 +48,16 @@ impl Tait {
         }
     }
 
+    /// Eq. 8 from s = (ρ/ρ0)^γ, Pa.
+    #[inline(always)]
+    fn pressure_at_ratio(&self, s: f64) -> f64 {
+        self.p_r * (s - 1.0) + self.p0
+    }
+
     /// Pressure at density `rho`, Pa.
     #[inline(always)]
     pub fn pressure(&self, rho: f64) -> f64 {
-        self.p_r * (self.ratio_pow(rho) - 1.0) + self.p0
+        self.pressure_at_ratio(self.ratio_pow(rho))
     }
 
     /// Density at pressure `p` (inverse of Eq. 8), kg/m³; clamped at [`MIN_RELATIVE_STATE`].
@@ -73,8 +81,8 @@ impl Tait {
     #[inline(always)]
     pub fn pressure_and_sound_speed(&self, rho: f64) -> (f64, f64) {
         let s = self.ratio_pow(rho);
-        let p = self.p_r * (s - 1.0) + self.p0;
-        (p, (self.gamma * self.p_r * s / rho).max(0.0).sqrt())
+        let c = (self.gamma * self.p_r * s / rho).max(0.0).sqrt();
+        (self.pressure_at_ratio(s), c)
     }
 
     /// Pressure at depth `d` below a free surface where p = p0, for a column of this fluid
@@ -125,6 +133,26 @@ mod tests {
         let dp = (t.pressure(rho + e) - t.pressure(rho - e)) / (2.0 * e);
         assert!((t.sound_speed(rho).powi(2) - dp).abs() < 1e-6 * dp);
         assert!((t.sound_speed(1000.0) - 20.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn ratio_pow_is_within_4_ulp_of_powf() {
+        let t = Tait {
+            rho0: 1.0,
+            p_r: 1.0,
+            gamma: 7.0,
+            p0: 0.0,
+        };
+        let n = 200_000;
+        let worst = (0..=n)
+            .map(|k| {
+                let x = 0.3 + 2.7 * k as f64 / n as f64;
+                let (a, b) = (t.ratio_pow(x), x.powf(7.0));
+                (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
+            })
+            .max()
+            .unwrap();
+        assert!(worst <= 4, "{worst} ulp");
     }
 
     #[test]

@@ -241,7 +241,7 @@ impl ChunkedLists {
             .for_each(|(c, csr)| {
                 for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
                     fill(i, &mut csr.idx);
-                    csr.offsets.push(csr.idx.len() as u32);
+                    csr.end_particle();
                 }
             });
     }

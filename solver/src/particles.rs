@@ -156,7 +156,7 @@ pub struct PermuteScratch {
 }
 
 /// Gathers `col` into `tmp` in the new order, then swaps the two buffers (no copy back).
-fn permute_col<T: Copy + Send + Sync + Default>(col: &mut Vec<T>, perm: &[u32], tmp: &mut Vec<T>) {
+fn permute_col<T: Copy>(col: &mut Vec<T>, perm: &[u32], tmp: &mut Vec<T>) {
     if col.is_empty() {
         return;
     }

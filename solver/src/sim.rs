@@ -209,8 +209,9 @@ impl PairCols<'_> {
 /// term when `HU` (else the paper's p/ρ² form) and the Eq. 5 viscous stress when `ZV` (else
 /// Morris et al. 1997); Monaghan's artificial viscosity and the δ-SPH term of Fourtakas et
 /// al. 2019 are always summed (they vanish with α = 0 and δ = 0). `UH`: every h is the same.
-/// Monomorphic in the choices, so the pair loop has no branch but the same-phase test of
-/// δ-SPH and the approaching-pair test, and that one is a `min`.
+/// Monomorphic in the choices, so the pair loop tests no option: its only data-dependent
+/// branch is the same-phase test of δ-SPH (the approaching-pair test is a `min`), besides
+/// the bounds checks.
 ///
 /// With r = x_i − x_j, v = v_i − v_j and g = ∇_i W_ij = r F_ij (∇_j W_ji = −g), every term
 /// is a pair factor symmetric in (i, j) times g or v and a factor of the other side:
@@ -335,7 +336,6 @@ pub struct Simulation {
     /// 1/ρ and 1/m of each fluid particle this step (derived, for the pair passes).
     inv_rho: Vec<f64>,
     inv_m: Vec<f64>,
-
     /// The particle's own part of the pair stress over ρ² in Eq. 4: μ ε̇/ρ² − (p/ρ²) I in
     /// the paper's pressure form, μ ε̇/ρ² alone in Hu & Adams' (whose pressure term is not a
     /// sum of the two sides); μ ε̇/ρ² is zero but with the Eq. 5 viscosity. Derived: the EOS
@@ -363,9 +363,6 @@ pub struct Simulation {
     pair_sums: BlockScatter,
     /// Block buffers of the fluid part of the strain rate (summed in the search).
     strain_sums: BlockScatter,
-    /// Whether the fluid lists hold only the later neighbours (no surface tension: every
-    /// fluid pair pass is symmetric); decided at set-up.
-    later_only_lists: bool,
     stage: StageSeconds,
     /// The time-step extremes of the current state, from the health check that ended the last
     /// step (cleared whenever the derivatives are recomputed).
@@ -445,7 +442,6 @@ impl Simulation {
             scratch: PermuteScratch::default(),
             pair_sums: BlockScatter::default(),
             strain_sums: BlockScatter::default(),
-            later_only_lists: case.physics.surface_tension.is_none(),
             stage: StageSeconds::default(),
             next_extremes: None,
             search_cell: 0.0,
@@ -845,7 +841,9 @@ impl Simulation {
         let cell = self.search_cell;
         let with_strain = self.case.numerics.viscosity == Viscosity::Zhang2022;
         let h_uniform = self.h_uniform;
-        let later_only = self.later_only_lists;
+        // Without surface tension every pass over fluid pairs is symmetric: the lists need
+        // hold only the later neighbours.
+        let later_only = self.case.physics.surface_tension.is_none();
         {
             let grid = &self.grid;
             let vol = &self.vol;

@@ -213,12 +213,7 @@ pub fn compute<K: Kernel>(
     scratch.lighter.clear();
     scratch.lighter.resize(n, V2::zeros());
     let Fluid {
-        pos,
-        rho,
-        mass,
-        h,
-        phase,
-        ..
+        pos, rho, h, phase, ..
     } = fluid;
     // Pass A: classification and the lighter-side direction.
     state
@@ -386,12 +381,12 @@ pub fn compute<K: Kernel>(
                     (1.0 - q * q) * (1.0 - q * q)
                 }
             };
-            let mut ell = mass[i] / rho[i] * wl(0.0);
+            let mut ell = vol[i] * wl(0.0);
             visit(&mut |j, d| {
                 let (s, y) = (d.dot(&t), d.dot(&n0));
                 add(s, y, bump(d.norm(), hw));
                 if y.abs() < big_l {
-                    ell += mass[j] / rho[j] * wl(s);
+                    ell += vol[j] * wl(s);
                 }
             });
             let ell = ell / (16.0 * big_l / 15.0);
