@@ -135,14 +135,19 @@ mod tests {
         assert!((t.sound_speed(1000.0) - 20.0).abs() < 1e-12);
     }
 
-    #[test]
-    fn ratio_pow_is_within_4_ulp_of_powf() {
-        let t = Tait {
+    /// The paper's case-A liquid (p_r = 1 Pa, γ = 7, ρ0 = 1) with background pressure p0.
+    fn paper_liquid(p0: f64) -> Tait {
+        Tait {
             rho0: 1.0,
             p_r: 1.0,
             gamma: 7.0,
-            p0: 0.0,
-        };
+            p0,
+        }
+    }
+
+    #[test]
+    fn ratio_pow_is_within_4_ulp_of_powf() {
+        let t = paper_liquid(0.0);
         let n = 200_000;
         let worst = (0..=n)
             .map(|k| {
@@ -157,15 +162,7 @@ mod tests {
 
     #[test]
     fn pressure_and_sound_speed_agree_with_the_separate_forms() {
-        for t in [
-            water(),
-            Tait {
-                rho0: 1.0,
-                p_r: 1.0,
-                gamma: 7.0,
-                p0: 3.92,
-            },
-        ] {
+        for t in [water(), paper_liquid(3.92)] {
             for x in [0.3, 0.9, 0.999, 1.0, 1.0001, 1.05, 2.0] {
                 let rho = x * t.rho0;
                 let (p, c) = t.pressure_and_sound_speed(rho);
@@ -179,12 +176,7 @@ mod tests {
     #[test]
     fn hydrostatic_pressure_solves_the_column() {
         // Paper case A liquid: p_r = 1, γ = 7, strongly compressed at depth.
-        let t = Tait {
-            rho0: 1.0,
-            p_r: 1.0,
-            gamma: 7.0,
-            p0: 3.92,
-        };
+        let t = paper_liquid(3.92);
         let g = 9.81;
         let n = 200_000;
         let depth = 7.0;
