@@ -113,7 +113,14 @@ struct AllArgs {
     /// Run only the I-th of N shares of the cases (1-based), e.g. --shard 2/4.
     #[arg(long, value_parser = parse_shard)]
     shard: Option<(usize, usize)>,
+    /// Cases run side by side, the threads shared out among them (each case gets
+    /// threads / jobs, at least one). The results are bitwise those of `--jobs 1`.
+    #[arg(long, default_value_t = DEFAULT_JOBS, value_parser = clap::value_parser!(u64).range(1..))]
+    jobs: u64,
 }
+
+/// Cases side by side by default: see `docs/performance.md` for the measurement.
+const DEFAULT_JOBS: u64 = 2;
 
 #[derive(Args)]
 struct ReportArgs {
@@ -196,6 +203,14 @@ fn emit(text: &str) {
 }
 
 fn print_result(r: &CaseResult) {
+    eprint!("{}", result_lines(r));
+}
+
+/// The lines that tell how a case ended: its status and figures, then each check that is
+/// unresolved or failed.
+fn result_lines(r: &CaseResult) -> String {
+    use std::fmt::Write;
+    let mut text = String::new();
     let passed = r.checks.iter().filter(|c| c.pass).count();
     let what = match r.status {
         Status::Pass => "pass".to_string(),
@@ -213,7 +228,8 @@ fn print_result(r: &CaseResult) {
         }
         Status::Error => format!("ERROR: {}", r.error.as_deref().unwrap_or("")),
     };
-    eprintln!(
+    let _ = writeln!(
+        text,
         "{:<28} {what}  ({passed}/{} checks, {} particles, {} steps, {:.2e} particle-steps/s, {:.1} s)",
         r.case,
         r.checks.len(),
@@ -223,18 +239,21 @@ fn print_result(r: &CaseResult) {
         r.wall_seconds
     );
     for c in r.checks.iter().filter(|c| c.unresolved.is_some()) {
-        eprintln!(
+        let _ = writeln!(
+            text,
             "    unresolved {}: {}",
             c.id,
             c.unresolved.as_deref().unwrap_or("")
         );
     }
     for c in r.checks.iter().filter(|c| c.failed()) {
-        eprintln!(
+        let _ = writeln!(
+            text,
             "    failed {}: value {} vs reference {} (tolerance {} {:?})",
             c.id, c.value, c.reference, c.tolerance, c.tolerance_kind
         );
     }
+    text
 }
 
 fn exit_for(results: &[CaseResult]) -> ExitCode {
@@ -416,7 +435,7 @@ fn run(a: RunArgs) -> ExitCode {
         Ok(mut job) => {
             job.checkpoint_every = a.checkpoint_every;
             job.resume = a.resume;
-            runner::run(job, &a.common.out, a.common.quiet)
+            runner::run(job, &a.common.out, &runner::Display::new(a.common.quiet))
         }
         Err(r) => *r,
     };
@@ -424,24 +443,34 @@ fn run(a: RunArgs) -> ExitCode {
     exit_for(std::slice::from_ref(&result))
 }
 
-/// `all`: every case of the shard, the derived results, the report.
+/// `all`: every case of the shard (`--jobs` of them at a time, the largest first), the
+/// derived results, the report.
 fn all(a: AllArgs) -> ExitCode {
     let names: Vec<&str> = cases::registry().iter().map(|r| r.name).collect();
-    let mine: Vec<&str> = names
+    let mine: Vec<String> = names
         .iter()
         .enumerate()
         .filter(|(k, _)| a.shard.is_none_or(|(i, n)| k % n == i - 1))
-        .map(|(_, n)| *n)
+        .map(|(_, n)| n.to_string())
         .collect();
-    let mut results = Vec::new();
-    for name in mine {
-        let r = match job_for(name, &a.common) {
-            Ok(job) => runner::run(job, &a.common.out, a.common.quiet),
+    let jobs = usize::try_from(a.jobs).unwrap_or(usize::MAX);
+    let threads = (rayon::current_num_threads() / jobs).max(1);
+    let order = largest_first(&mine, &a.common);
+    let display = runner::Display::new(a.common.quiet);
+    let ran = runner::concurrent::run(
+        &order,
+        jobs,
+        threads,
+        |name| match job_for(name, &a.common) {
+            Ok(job) => runner::run(job, &a.common.out, &display),
             Err(r) => *r,
-        };
-        print_result(&r);
-        results.push(r);
-    }
+        },
+        |r| display.println(&result_lines(r)),
+    );
+    let mut results: Vec<CaseResult> = mine
+        .iter()
+        .filter_map(|n| ran.iter().find(|r| &r.case == n).cloned())
+        .collect();
     results.extend(derive_all(&a.common.out));
     match read_results(&a.common.out).and_then(|all| validation::report::write(&a.common.out, &all))
     {
@@ -452,6 +481,35 @@ fn all(a: AllArgs) -> ExitCode {
         ),
     }
     exit_for(&results)
+}
+
+/// The cases ordered by their expected work, the largest first, so that the last case to
+/// start is a short one: the particle-steps of the result already in the output folder
+/// when every case has one, else each case's particle count times its end time over its
+/// first step.
+fn largest_first(names: &[String], c: &Common) -> Vec<String> {
+    let previous = read_results(&c.out).unwrap_or_default();
+    let done = |name: &str| {
+        previous
+            .iter()
+            .find(|r| r.case == name && r.profile == c.profile.name() && r.steps > 0)
+            .map(|r| r.particles as f64 * r.steps as f64)
+    };
+    let estimate = |name: &str| {
+        let case = cases::find(name)?.load(c.profile, &c.sets).ok()?;
+        let sim = solver::scheme::Simulation::new(&case).ok()?;
+        Some(sim.n_fluid() as f64 * case.time.end / sim.limits().dt)
+    };
+    let all_done = names.iter().all(|n| done(n).is_some());
+    let mut costed: Vec<(f64, &String)> = names
+        .iter()
+        .map(|n| {
+            let work = if all_done { done(n) } else { estimate(n) };
+            (work.unwrap_or(0.0), n)
+        })
+        .collect();
+    costed.sort_by(|a, b| b.0.total_cmp(&a.0));
+    costed.into_iter().map(|(_, n)| n.clone()).collect()
 }
 
 /// `compare`: two result folders side by side.

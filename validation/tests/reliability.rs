@@ -123,30 +123,37 @@ fn a_checkpoint_from_another_case_or_version_is_refused() {
 }
 
 /// Every quick case gives identical probes and final states with 1, 2 and 4 threads, and
-/// on a rerun.
+/// on a rerun with two cases side by side (`--jobs 2`, one thread each).
 #[test]
 fn every_quick_case_is_identical_across_thread_counts_and_reruns() {
-    let runs: Vec<(String, PathBuf)> = [("1", "t1"), ("2", "t2"), ("4", "t4"), ("2", "t2-again")]
-        .iter()
-        .map(|(t, n)| {
-            let d = tmp(n);
-            let st = bin()
-                .args([
-                    "--threads",
-                    t,
-                    "all",
-                    "--profile",
-                    "quick",
-                    "--quiet",
-                    "--out",
-                ])
-                .arg(&d)
-                .status()
-                .unwrap();
-            assert!(matches!(st.code(), Some(0..=2)));
-            (t.to_string(), d)
-        })
-        .collect();
+    let runs: Vec<(String, PathBuf)> = [
+        ("1", "1", "t1"),
+        ("2", "1", "t2"),
+        ("4", "1", "t4"),
+        ("2", "2", "t2-jobs2"),
+    ]
+    .iter()
+    .map(|(t, j, n)| {
+        let d = tmp(n);
+        let st = bin()
+            .args([
+                "--threads",
+                t,
+                "all",
+                "--profile",
+                "quick",
+                "--quiet",
+                "--jobs",
+                j,
+                "--out",
+            ])
+            .arg(&d)
+            .status()
+            .unwrap();
+        assert!(matches!(st.code(), Some(0..=2)));
+        (format!("{t} threads, {j} jobs"), d)
+    })
+    .collect();
     let names: Vec<&str> = validation::cases::registry()
         .iter()
         .map(|r| r.name)
@@ -162,7 +169,7 @@ fn every_quick_case_is_identical_across_thread_counts_and_reruns() {
             for (t, d) in &runs[1..] {
                 assert!(
                     read(&d.join(name).join(f)) == reference,
-                    "{name}/{f} differs with {t} threads"
+                    "{name}/{f} differs with {t}"
                 );
             }
             compared += 1;

@@ -4,6 +4,7 @@
 //! [`outputs`] writes the CSV files, [`resume`] the checkpoints, [`progress`] what a person
 //! watching sees.
 
+pub mod concurrent;
 pub mod outputs;
 pub mod progress;
 pub mod resume;
@@ -14,6 +15,7 @@ pub use resume::CHECKPOINT;
 use crate::cases::{Observer, Profile, Series};
 use crate::results::{write_atomic, CaseResult, Divergence, Status};
 use outputs::write_series;
+pub use progress::Display;
 use progress::Progress;
 use solver::case::Case;
 use solver::particles::Fluid;
@@ -125,7 +127,7 @@ struct Running<'a> {
 }
 
 /// Runs a job and writes `out/<name>/{result.json, series.csv, case.toml, snapshot_*.csv}`.
-pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
+pub fn run(job: Job, out: &Path, display: &Display) -> CaseResult {
     let start = Instant::now();
     let (profile, file, resume) = (job.profile, job.file.clone(), job.resume);
     let dir = out.join(&job.name);
@@ -146,11 +148,11 @@ pub fn run(job: Job, out: &Path, quiet: bool) -> CaseResult {
         checkpoint_every: job.checkpoint_every,
         vtk: job.vtk,
     };
-    let (mut sim, mut record, fresh) = match r.start(&file, resume, quiet) {
+    let (mut sim, mut record, fresh) = match r.start(&file, resume, display) {
         Ok(x) => x,
         Err(message) => return error_result(&r.name, profile, message),
     };
-    let outcome = r.step_to_end(&mut sim, &mut record, fresh, quiet);
+    let outcome = r.step_to_end(&mut sim, &mut record, fresh, display);
     r.finish(&sim, &record, outcome, profile, start)
 }
 
@@ -161,21 +163,21 @@ impl Running<'_> {
         &mut self,
         file: &str,
         resume: bool,
-        quiet: bool,
+        display: &Display,
     ) -> Result<(Simulation, Record, bool), String> {
         let mut columns = vec!["t".to_string()];
         columns.extend(self.observer.columns());
         if resume && self.ckpt_path.is_file() {
             let (sim, record) =
                 resume::restore(&self.case, &self.ckpt_path, columns, self.observer.as_mut())?;
-            if !quiet {
-                eprintln!(
-                    "  {}: resumed from {} at t = {:.6} s, step {}",
+            if !display.is_quiet() {
+                display.println(&format!(
+                    "  {}: resumed from {} at t = {:.6} s, step {}\n",
                     self.name,
                     self.ckpt_path.display(),
                     sim.time,
                     sim.step
-                );
+                ));
             }
             return Ok((sim, record, false));
         }
@@ -212,7 +214,7 @@ impl Running<'_> {
         sim: &mut Simulation,
         record: &mut Record,
         fresh: bool,
-        quiet: bool,
+        display: &Display,
     ) -> Outcome {
         let mut snap_times = self.observer.snapshot_times();
         snap_times.sort_by(f64::total_cmp);
@@ -222,7 +224,7 @@ impl Running<'_> {
             .checkpoint_every
             .map(|e| (sim.time / e).floor() * e + e);
         let mut last_good: (f64, Fluid) = (sim.time, sim.fluid.clone());
-        let mut progress = Progress::new(&self.name, end, quiet);
+        let mut progress = Progress::new(&self.name, end, display);
         let n = sim.n_fluid() as f64;
         let mut out = Outcome {
             divergence: None,

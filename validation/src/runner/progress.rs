@@ -1,7 +1,36 @@
-//! Progress display: a bar on a terminal, plain lines (every 10 % of simulated time)
-//! otherwise.
+//! Progress display: a bar per running case on a terminal (several at once when cases run
+//! side by side), plain lines (every 10 % of simulated time) otherwise.
 
 use std::io::IsTerminal;
+
+/// How runs show their progress: not at all, as plain lines, or as bars in one shared
+/// display (so cases running side by side each keep a line of their own).
+#[derive(Clone)]
+pub struct Display {
+    quiet: bool,
+    bars: Option<indicatif::MultiProgress>,
+}
+
+impl Display {
+    /// Nothing shown when `quiet`; bars when standard error is a terminal, else plain lines.
+    pub fn new(quiet: bool) -> Display {
+        let bars = (!quiet && std::io::stderr().is_terminal()).then(indicatif::MultiProgress::new);
+        Display { quiet, bars }
+    }
+
+    /// Whether nothing is shown.
+    pub fn is_quiet(&self) -> bool {
+        self.quiet
+    }
+
+    /// Prints `lines` without tearing the bars of the runs still going.
+    pub fn println(&self, lines: &str) {
+        match &self.bars {
+            Some(m) => m.suspend(|| eprint!("{lines}")),
+            None => eprint!("{lines}"),
+        }
+    }
+}
 
 /// The progress of one run.
 pub struct Progress {
@@ -12,23 +41,21 @@ pub struct Progress {
 }
 
 impl Progress {
-    /// For a run named `name` to `end` s; nothing is shown when `quiet`.
-    pub fn new(name: &str, end: f64, quiet: bool) -> Progress {
-        let bar = if !quiet && std::io::stderr().is_terminal() {
-            let b = indicatif::ProgressBar::new(1000);
+    /// For a run named `name` to `end` s, shown as `display` says.
+    pub fn new(name: &str, end: f64, display: &Display) -> Progress {
+        let bar = display.bars.as_ref().map(|m| {
+            let b = m.add(indicatif::ProgressBar::new(1000));
             b.set_style(
                 indicatif::ProgressStyle::with_template("{prefix:>24} [{bar:30}] {msg} ETA {eta}")
                     .expect("valid template")
                     .progress_chars("=> "),
             );
             b.set_prefix(name.to_string());
-            Some(b)
-        } else {
-            None
-        };
+            b
+        });
         Progress {
             bar,
-            next_line: if quiet { f64::INFINITY } else { 0.0 },
+            next_line: if display.quiet { f64::INFINITY } else { 0.0 },
             end,
             name: name.to_string(),
         }
