@@ -3,7 +3,7 @@
 //! | limit | formula | reference |
 //! |---|---|---|
 //! | acoustic | C_cfl · min h / (max c + max \|v\|) | Monaghan 1992 |
-//! | viscous | C_ν · min(ρ h² / μ) | Morris, Fox & Zhu 1997 |
+//! | viscous | C_ν · f_w · min(ρ h² / μ), f_w = ½ with no-slip walls, else 1 | Morris, Fox & Zhu 1997 |
 //! | body force | C_f · min (h / \|a\|)^(1/2) | Monaghan 1992 |
 //! | capillary | 0.25 · min (ρ h³ / (2π σ))^(1/2) | Brackbill et al. 1992; Adami et al. 2010 |
 //!

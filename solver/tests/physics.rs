@@ -186,13 +186,20 @@ fn total_momentum_is_conserved_to_round_off() {
     use rand::{Rng, SeedableRng};
     for kernel in KernelKind::ALL {
         for visc in ["zhang2022", "morris1997"] {
-            for (integrator, form) in [
-                ("verlet", solver::case::PressureForm::Zhang2022),
-                ("symplectic", solver::case::PressureForm::Zhang2022),
-                ("verlet", solver::case::PressureForm::HuAdams2006),
+            for (integrator, form, corrected) in [
+                ("verlet", solver::case::PressureForm::Zhang2022, false),
+                ("symplectic", solver::case::PressureForm::Zhang2022, false),
+                ("verlet", solver::case::PressureForm::HuAdams2006, false),
+                ("verlet", solver::case::PressureForm::Zhang2022, true),
+                ("verlet", solver::case::PressureForm::HuAdams2006, true),
             ] {
                 let mut case = free_block(kernel.name(), visc);
                 case.numerics.pressure_form = form;
+                // The kernel gradient correction averages L over each pair, keeping the
+                // pair terms antisymmetric.
+                if corrected {
+                    case.numerics.kernel_correction = solver::case::KernelCorrection::BonetLok1999;
+                }
                 // The symplectic runs also shift particles and use the renormalised δ-SPH:
                 // neither acts on the pair forces' antisymmetry.
                 if integrator == "symplectic" {
@@ -230,7 +237,7 @@ fn total_momentum_is_conserved_to_round_off() {
                 }
                 let dp = (sim.fluid.momentum() - p0).norm();
                 println!(
-                    "{} / {visc} / {integrator} / {form:?}: |ΔP| / Σ m|v| = {:.2e}",
+                    "{} / {visc} / {integrator} / {form:?} / corrected {corrected}: |ΔP| / Σ m|v| = {:.2e}",
                     kernel.name(),
                     dp / scale
                 );

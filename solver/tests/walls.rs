@@ -76,3 +76,49 @@ fn a_jet_at_mach_0_4_does_not_pass_the_wall() {
         }
     }
 }
+
+/// A fluid at rest with ν = 0.2 m²/s in a closed 1 m box (Δx = 1.25 cm, no gravity, no
+/// surface tension) stays at rest with no-slip walls. The ghost velocities of the no-slip
+/// walls double the shear across them, so the viscous step limit is halved there
+/// (`Settings::viscous_wall_factor`); at the limit of a free-slip box, 0.125 ρh²/μ, the same
+/// box (filled as two blocks) lost a corner particle through a wall at t = 0.054 s.
+#[test]
+fn a_very_viscous_fluid_at_rest_in_a_no_slip_box_stays_at_rest() {
+    let case = |condition: &str| {
+        let text = format!(
+            r#"
+version = 1
+name = "viscous-box"
+domain = {{ min = [0.0, 0.0], max = [1.0, 1.0] }}
+walls = {{ sides = ["left", "right", "bottom", "top"], condition = "{condition}" }}
+[[phases]]
+name = "oil"
+rho0 = 1.0
+mu = 0.2
+eos = {{ p_r = 89.28571428571429, gamma = 7.0, p0 = 20.0 }}
+[[blocks]]
+phase = "oil"
+shape = {{ kind = "rectangle", min = [0.0, 0.0], max = [1.0, 1.0] }}
+[numerics]
+dx = 0.0125
+kernel = "wendland_c2"
+eta = 1.5
+[time]
+end = 0.15
+output_interval = 0.05
+step = {{ mode = "adaptive" }}
+"#
+        );
+        Case::from_toml_str(&text, "viscous-box.toml", &[]).expect("valid case")
+    };
+    let free = Simulation::new(&case("free_slip")).unwrap();
+    assert_eq!(free.settings.viscous_wall_factor, 1.0);
+    let c = case("no_slip");
+    let mut sim = Simulation::new(&c).unwrap();
+    assert_eq!(sim.settings.viscous_wall_factor, 0.5);
+    sim.run_until(c.time.end)
+        .unwrap_or_else(|d| panic!("the box at rest diverged: {d}"));
+    let vmax = sim.fluid.vel.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    println!("largest speed after {} steps: {vmax:.2e} m/s", sim.step);
+    assert!(vmax < 1e-6, "largest speed {vmax} m/s");
+}

@@ -82,7 +82,7 @@ pub fn extrapolate<K: Kernel>(
 
 /// Adds the no-slip walls' part of the Eq. 5 strain rate of a fluid particle at `xi` with
 /// velocity `vi` and smoothing length `hi` to `e` ([xx, xy, yy], 1/s), from the ghost
-/// velocities.
+/// velocities; with the kernel gradient correction `l` (L_i) on ∇W.
 #[inline(always)]
 pub fn add_strain_rate<K: Kernel>(
     walls: &WallParticles,
@@ -90,6 +90,7 @@ pub fn add_strain_rate<K: Kernel>(
     xi: V2,
     vi: V2,
     hi: f64,
+    l: Option<&Sym2>,
     e: &mut Sym2,
 ) {
     if near.is_empty() {
@@ -102,7 +103,10 @@ pub fn add_strain_rate<K: Kernel>(
             continue;
         }
         let rij = xi - walls.pos[w];
-        let gw = rij * K::grad_factor_at(rij.norm(), &si);
+        let mut gw = rij * K::grad_factor_at(rij.norm(), &si);
+        if let Some(l) = l {
+            gw = crate::scheme::kernel_correction::apply(l, gw);
+        }
         let (vol, vji) = (walls.volume[w], walls.ghost_vel[w] - vi);
         let d = vji.dot(&gw);
         e[0] += vol * (2.0 * vji.x * gw.x - (2.0 / 3.0) * d);
@@ -136,6 +140,8 @@ pub struct Particle {
     pub m: f64,
     /// V², m⁴.
     pub vol2: f64,
+    /// The kernel gradient correction L_i, if on.
+    pub correction: Option<Sym2>,
 }
 
 /// Adds the walls' terms to a fluid particle's acceleration `a` and to its Σ V_j v_ij·∇W_ij
@@ -162,7 +168,10 @@ pub fn add_forces<K: Kernel>(
         let riw = xi - walls.pos[w];
         let r2 = riw.norm_squared();
         let fw = K::grad_factor_at(r2.sqrt(), &sci);
-        let gw = riw * fw;
+        let mut gw = riw * fw;
+        if let Some(l) = &me.correction {
+            gw = crate::scheme::kernel_correction::apply(l, gw);
+        }
         let rhow = walls.rho[me.phase as usize * nw + w];
         let vw = walls.volume[w];
         let mw = rhow * vw;

@@ -287,6 +287,19 @@ pub enum DensityDiffusionForm {
     Antuono2010,
 }
 
+/// Kernel gradient correction of the force stage (see `scheme::kernel_correction`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum KernelCorrection {
+    /// The kernel's gradient as it is.
+    #[default]
+    None,
+    /// ∇W_ij replaced by L_i ∇W_ij, L_i = [Σ_j V_j (x_j − x_i) ⊗ ∇W_ij]⁻¹ (Bonet & Lok
+    /// 1999, Comput. Methods Appl. Mech. Engrg. 180:97-115, gradient correction), averaged over the pair
+    /// ½(L_i + L_j) in the pair terms so that momentum stays conserved.
+    BonetLok1999,
+}
+
 /// Pressure term of the momentum equation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -345,6 +358,9 @@ pub struct Numerics {
     /// Pressure term of the momentum equation.
     #[serde(default)]
     pub pressure_form: PressureForm,
+    /// Kernel gradient correction of the continuity, pressure and viscous-stress terms.
+    #[serde(default)]
+    pub kernel_correction: KernelCorrection,
     /// Time integrator.
     #[serde(default)]
     pub integrator: Integrator,

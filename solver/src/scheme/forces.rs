@@ -38,6 +38,8 @@ struct PairCols<'a> {
     /// The renormalised density gradient (Antuono et al. 2010) when the diffusion uses it,
     /// else empty.
     grad_rho: &'a [V2],
+    /// The kernel gradient correction L ([`super::kernel_correction`]) when on, else empty.
+    correction: &'a [Sym2],
 }
 
 /// What the force pass knows of particle i.
@@ -59,6 +61,8 @@ struct PairSelf {
     vol2: f64,
     hydro_k: f64,
     grad_rho: V2,
+    /// L_i, the unit without the correction.
+    l: Sym2,
 }
 
 impl PairCols<'_> {
@@ -85,11 +89,12 @@ impl PairCols<'_> {
             vol2: vol * vol,
             hydro_k: pc.hydro_k,
             grad_rho: self.grad_rho.get(i).copied().unwrap_or_else(V2::zeros),
+            l: self.correction.get(i).copied().unwrap_or([1.0, 0.0, 1.0]),
         }
     }
 
     #[inline(always)]
-    fn wall_particle(me: &PairSelf) -> adami2012::Particle {
+    fn wall_particle(&self, me: &PairSelf) -> adami2012::Particle {
         adami2012::Particle {
             x: me.x,
             v: me.v,
@@ -102,6 +107,7 @@ impl PairCols<'_> {
             mu: me.mu,
             m: me.m,
             vol2: me.vol2,
+            correction: (!self.correction.is_empty()).then_some(me.l),
         }
     }
 }
@@ -114,6 +120,8 @@ impl PairCols<'_> {
 /// δ-SPH term of Fourtakas et al. 2019 are always summed (they vanish with α = 0 and δ = 0).
 /// `UNIFORM_H`: every h is the same. `RENORMALISED`: δ-SPH with the renormalised density
 /// gradients (Antuono et al. 2010) instead of the linearised hydrostatic correction.
+/// `CORRECTED`: the gradient g is ½(L_i + L_j) ∇_iW_ij (Bonet & Lok 1999), still
+/// antisymmetric in (i, j); the r·∇W of the Laplacian forms stays uncorrected.
 /// Monomorphic in the choices, so the pair loop tests no option: its only data-dependent branch is the same-phase test of δ-SPH (the
 /// approaching-pair test is a `min`), besides the bounds checks.
 ///
@@ -130,6 +138,7 @@ fn fluid_pairs<
     const STRAIN_VISCOSITY: bool,
     const UNIFORM_H: bool,
     const RENORMALISED: bool,
+    const CORRECTED: bool,
 >(
     c: &PairCols,
     me: &PairSelf,
@@ -150,7 +159,14 @@ fn fluid_pairs<
         } else {
             0.5 * (me.h + c.h[j])
         };
-        let (gx, gy) = (rx * fw, ry * fw);
+        let (gx, gy) = if CORRECTED {
+            let lj = c.correction[j];
+            let (l0, l1, l2) = (me.l[0] + lj[0], me.l[1] + lj[1], me.l[2] + lj[2]);
+            let hf = 0.5 * fw;
+            (hf * l0.mul_add(rx, l1 * ry), hf * l1.mul_add(rx, l2 * ry))
+        } else {
+            (rx * fw, ry * fw)
+        };
         let (vx, vy) = (me.v.x - vj_vel.x, me.v.y - vj_vel.y);
         let (rhoj, mj, vj) = (c.rho[j], c.mass[j], c.vol[j]);
         // One division per pair: 1/((r² + 0.01 h²)(ρ_i + ρ_j)) gives both reciprocals.
@@ -287,6 +303,11 @@ pub fn compute<K: Kernel>(
         } else {
             &[]
         },
+        correction: if s.kernel_correction {
+            &inp.derived.kernel_correction[..]
+        } else {
+            &[]
+        },
     };
     fluid_pass(s, &cols, inp.fluid_lists, pair_sums);
     let sums = &*pair_sums;
@@ -302,7 +323,7 @@ pub fn compute<K: Kernel>(
             adami2012::add_forces::<K>(
                 inp.walls,
                 inp.fluid_wall.get(i),
-                &PairCols::wall_particle(&me),
+                &cols.wall_particle(&me),
                 form,
                 alpha,
                 &mut ai,
@@ -323,10 +344,10 @@ pub fn compute<K: Kernel>(
 }
 
 /// The symmetric pass over the fluid pairs (j > i), monomorphic in the pressure form, the
-/// viscosity and uniform h.
+/// viscosity, uniform h, the diffusion's form and the kernel correction.
 fn fluid_pass(s: &Settings, cols: &PairCols, nb: &ChunkedLists, pair_sums: &mut BlockScatter) {
     let (form, visc, uniform) = (s.pressure_form, s.viscosity, s.h_uniform.is_some());
-    let renormalised = s.renormalised_diffusion;
+    let (renormalised, corrected) = (s.renormalised_diffusion, s.kernel_correction);
     // Lists are in increasing index order, so the pairs with j > i are a suffix (all of
     // it when the lists hold only the later neighbours).
     let later_only = nb.later_only();
@@ -347,40 +368,19 @@ fn fluid_pass(s: &Settings, cols: &PairCols, nb: &ChunkedLists, pair_sums: &mut 
             let me = cols.me(i);
             macro_rules! pairs {
                 ($hu:literal, $zv:literal) => {
-                    match (uniform, renormalised) {
-                        (true, false) => fluid_pairs::<$hu, $zv, true, false>(
-                            cols,
-                            &me,
-                            neighbours,
-                            grad_factors,
-                            i,
-                            out,
-                        ),
-                        (false, false) => fluid_pairs::<$hu, $zv, false, false>(
-                            cols,
-                            &me,
-                            neighbours,
-                            grad_factors,
-                            i,
-                            out,
-                        ),
-                        (true, true) => fluid_pairs::<$hu, $zv, true, true>(
-                            cols,
-                            &me,
-                            neighbours,
-                            grad_factors,
-                            i,
-                            out,
-                        ),
-                        (false, true) => fluid_pairs::<$hu, $zv, false, true>(
-                            cols,
-                            &me,
-                            neighbours,
-                            grad_factors,
-                            i,
-                            out,
-                        ),
+                    match (uniform, renormalised, corrected) {
+                        (true, false, false) => pairs!($hu, $zv, true, false, false),
+                        (false, false, false) => pairs!($hu, $zv, false, false, false),
+                        (true, true, false) => pairs!($hu, $zv, true, true, false),
+                        (false, true, false) => pairs!($hu, $zv, false, true, false),
+                        (true, false, true) => pairs!($hu, $zv, true, false, true),
+                        (false, false, true) => pairs!($hu, $zv, false, false, true),
+                        (true, true, true) => pairs!($hu, $zv, true, true, true),
+                        (false, true, true) => pairs!($hu, $zv, false, true, true),
                     }
+                };
+                ($hu:literal, $zv:literal, $u:literal, $r:literal, $c:literal) => {
+                    fluid_pairs::<$hu, $zv, $u, $r, $c>(cols, &me, neighbours, grad_factors, i, out)
                 };
             }
             match (form, visc) {

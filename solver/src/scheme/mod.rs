@@ -26,6 +26,7 @@
 
 pub mod density_gradient;
 pub mod forces;
+pub mod kernel_correction;
 pub mod pressure;
 pub mod search;
 mod settings;
@@ -82,6 +83,9 @@ pub struct Derived {
     /// Renormalised density gradient of [`density_gradient`], kg/m⁴ (empty unless the
     /// density diffusion uses it).
     pub density_gradient: Vec<V2>,
+    /// Kernel gradient correction L of [`kernel_correction`], [xx, xy, yy] (empty unless the
+    /// case asks for it).
+    pub kernel_correction: Vec<Sym2>,
 }
 
 /// Wall-clock seconds spent in each stage of the scheme since the simulation was built (or
@@ -293,9 +297,10 @@ impl Simulation {
     }
 
     /// One pass over the particles: whether any is unhealthy, and the extremes of the limits.
+    /// The viscous extreme carries the no-slip walls' factor ([`Settings::viscous_wall_factor`]).
     fn scan(&self) -> (bool, StateExtremes) {
         let s = &self.settings;
-        health::scan(
+        let (bad, mut ext) = health::scan(
             &self.fluid,
             &health::ScanInputs {
                 phases: &self.phases,
@@ -304,7 +309,9 @@ impl Simulation {
                 sigma: s.surface_tension_coefficient,
                 health_box: s.health_box,
             },
-        )
+        );
+        ext.viscous *= s.viscous_wall_factor;
+        (bad, ext)
     }
 
     fn check_health(&self) -> Result<(), Diverged> {
@@ -386,6 +393,18 @@ impl Simulation {
                 &mut self.walls,
             );
             lap(&mut st.eos_and_walls);
+            if s.kernel_correction {
+                kernel_correction::compute::<K>(
+                    s.full_lattice_divergence,
+                    &self.fluid,
+                    &self.derived.volume,
+                    &self.neighbours.fluid,
+                    &self.neighbours.fluid_wall,
+                    &self.walls,
+                    &mut self.derived.kernel_correction,
+                );
+            }
+            lap(&mut st.eos_and_walls);
             surface_stage::<K>(
                 self.case.physics.surface_tension.as_ref(),
                 s,
@@ -401,6 +420,7 @@ impl Simulation {
                 strain_rate::compute::<K>(
                     &self.phases,
                     &self.strain_sums,
+                    &self.derived.kernel_correction,
                     &self.neighbours.fluid_wall,
                     &self.walls,
                     &mut self.fluid,

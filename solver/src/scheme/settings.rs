@@ -1,7 +1,8 @@
 //! The case's choices that the stages read, resolved once when the simulation is built.
 
 use crate::case::{
-    Case, DensityDiffusionForm, Integrator, PressureForm, SmoothingLength, StepControl, Viscosity,
+    Case, DensityDiffusionForm, Integrator, KernelCorrection, PressureForm, SmoothingLength,
+    StepControl, Viscosity,
 };
 use crate::kernel::KernelKind;
 use crate::particles::V2;
@@ -29,12 +30,21 @@ pub struct Settings {
     pub density_diffusion: f64,
     /// Whether the diffusion uses the renormalised density gradient (Antuono et al. 2010).
     pub renormalised_diffusion: bool,
+    /// Whether the force stage corrects the kernel's gradient (Bonet & Lok 1999).
+    pub kernel_correction: bool,
     /// Time integrator.
     pub integrator: Integrator,
     /// Verlet: an Euler step every this many steps.
     pub verlet_reset: u64,
     /// Step control.
     pub step: StepControl,
+    /// Factor on the viscous limit: ½ when a walled side is no-slip, else 1. The ghost
+    /// velocity 2 v_w − v_f of Adami et al. (2012) doubles the velocity difference across the
+    /// wall, so the particles next to it diffuse momentum as with twice the viscosity
+    /// (measured: a fluid at rest with ν = 0.2 m²/s in a closed no-slip box, Δx = 1.25 cm,
+    /// lost a corner particle through the wall at t = 0.05 s with C_ν = 0.125 and held to
+    /// 0.3 s with 0.06, or with free-slip walls at 0.125).
+    pub viscous_wall_factor: f64,
     /// Gravity, m/s².
     pub gravity: V2,
     /// The explicit buoyancy of Eq. 6: (liquid phase, its ρ0), if on.
@@ -42,7 +52,8 @@ pub struct Settings {
     /// Surface-tension coefficient σ of the case's model, N/m (0 without one).
     pub surface_tension_coefficient: f64,
     /// Whether the fluid lists hold only the later neighbours j > i: every pass over fluid
-    /// pairs is symmetric unless a surface-tension model or shifting needs whole lists.
+    /// pairs is symmetric unless a surface-tension model, shifting, the renormalised
+    /// diffusion or the kernel correction needs whole lists.
     pub later_only: bool,
     /// Particle shifting, if on.
     pub shifting: Option<crate::shifting::Params>,
@@ -81,6 +92,7 @@ impl Settings {
         };
         let renormalised_diffusion = n.density_diffusion > 0.0
             && n.density_diffusion_form == DensityDiffusionForm::Antuono2010;
+        let kernel_correction = n.kernel_correction == KernelCorrection::BonetLok1999;
         Settings {
             kernel: n.kernel,
             eta: n.eta,
@@ -91,9 +103,11 @@ impl Settings {
             artificial_viscosity: n.artificial_viscosity,
             density_diffusion: n.density_diffusion,
             renormalised_diffusion,
+            kernel_correction,
             integrator: n.integrator,
             verlet_reset: n.verlet_reset,
             step: case.time.step.clone(),
+            viscous_wall_factor: if no_slip_walls(case) { 0.5 } else { 1.0 },
             gravity: V2::from(case.physics.gravity),
             buoyancy,
             surface_tension_coefficient: case
@@ -103,7 +117,8 @@ impl Settings {
                 .map_or(0.0, |s| s.sigma()),
             later_only: case.physics.surface_tension.is_none()
                 && n.shifting.is_none()
-                && !renormalised_diffusion,
+                && !renormalised_diffusion
+                && !kernel_correction,
             shifting: n.shifting.clone(),
             dx: n.dx,
             clamp_negative_pressure: case.walls.clamp_negative_pressure,
@@ -125,4 +140,11 @@ impl Settings {
     pub fn with_strain_rate(&self) -> bool {
         self.viscosity == Viscosity::Zhang2022
     }
+}
+
+/// Whether some walled side of the case is no-slip.
+fn no_slip_walls(case: &Case) -> bool {
+    let w = &case.walls;
+    w.condition == crate::case::WallCondition::NoSlip
+        && w.sides.iter().any(|s| !w.free_slip_sides.contains(s))
 }

@@ -14,10 +14,13 @@ use rayon::prelude::*;
 
 /// Writes `fluid.strain` and adds μ ε̇/ρ² to `stress`: `sums` holds the fluid part
 /// Σ_j V_j (v_j − v_i) ⊗ ∇W_ij of each particle as [xx, xy, yx, yy]; `fluid_wall` the wall
-/// particles within reach.
+/// particles within reach; `correction` the kernel gradient correction L_i
+/// ([`super::kernel_correction`]), empty without one: then ∇W_ij becomes L_i ∇W_ij, i.e.
+/// the velocity gradient A becomes A L_i (L_i symmetric).
 pub fn compute<K: Kernel>(
     phases: &[PhaseConsts],
     sums: &BlockScatter,
+    correction: &[Sym2],
     fluid_wall: &ChunkedLists,
     walls: &WallParticles,
     fluid: &mut Fluid,
@@ -39,7 +42,12 @@ pub fn compute<K: Kernel>(
         .enumerate()
         .with_min_len(1024)
         .for_each(|(i, (e, sigma))| {
-            let [axx, axy, ayx, ayy] = sums.total(i);
+            let [mut axx, mut axy, mut ayx, mut ayy] = sums.total(i);
+            let l = correction.get(i);
+            if let Some(l) = l {
+                (axx, axy) = (axx * l[0] + axy * l[1], axx * l[1] + axy * l[2]);
+                (ayx, ayy) = (ayx * l[0] + ayy * l[1], ayx * l[1] + ayy * l[2]);
+            }
             let d = axx + ayy;
             let mut eij = [
                 2.0 * axx - (2.0 / 3.0) * d,
@@ -52,6 +60,7 @@ pub fn compute<K: Kernel>(
                 pos[i],
                 vel[i],
                 h[i],
+                l,
                 &mut eij,
             );
             *e = eij;

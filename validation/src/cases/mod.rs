@@ -7,6 +7,8 @@
 pub mod dam_break;
 pub mod hysing;
 pub mod rising;
+pub mod rounding;
+pub mod still_tank;
 pub mod surface;
 
 use crate::results::Check;
@@ -116,6 +118,20 @@ impl Registered {
         o.extend((self.profile)(profile));
         o.extend(sets.iter().cloned());
         Case::from_toml_str(self.toml, self.file, &o)
+    }
+
+    /// This case with the kernel gradient correction of Bonet & Lok (1999): named
+    /// `<name>-bonet-lok1999`, to be read beside the uncorrected run.
+    pub fn with_kernel_correction(&self) -> Registered {
+        let mut r = self.clone();
+        r.name = leak(format!("{}-bonet-lok1999", self.name));
+        r.summary = leak(format!(
+            "{}; kernel gradient correction (Bonet & Lok 1999)",
+            self.summary
+        ));
+        r.variant
+            .push(set("numerics.kernel_correction", "bonet_lok1999"));
+        r
     }
 
     /// This case with another surface-tension model: named `<name>-<model>`, the model
@@ -242,6 +258,19 @@ pub fn registry() -> Vec<Registered> {
     r.extend(rising::register());
     r.extend(surface::square_bubble_levels());
     r.extend(hysing::register());
+    r.extend(still_tank::register());
+    r.extend(rounding::register());
+    // The paper's kernel with its gradient deficit corrected, beside the uncorrected runs.
+    let corrected: Vec<Registered> = KERNEL_CORRECTED
+        .iter()
+        .map(|name| {
+            r.iter()
+                .find(|c| c.name == *name)
+                .expect("corrected case is registered")
+                .with_kernel_correction()
+        })
+        .collect();
+    r.extend(corrected);
     let bases: Vec<Registered> = SCORECARD
         .iter()
         .map(|(_, base)| {
@@ -256,6 +285,14 @@ pub fn registry() -> Vec<Registered> {
     }
     r
 }
+
+/// The cases with the paper's kernel that also run with the kernel gradient correction.
+const KERNEL_CORRECTED: [&str; 4] = [
+    "dam-break-wet",
+    "dam-break-dry",
+    "still-tank-zhang2022-kernel",
+    "laplace-drop-zhang2022-kernel",
+];
 
 /// The scorecard's tests: (row label, the case that runs it with the paper's model). The
 /// square cases use Wendland C2, which the CSF models need.

@@ -182,7 +182,14 @@ fn square_bubble_profile(p: Profile) -> Vec<(String, String)> {
 
 /// Mean pressure of `phase` particles with distance to `c` in [r0, r1), at least `wall_gap`
 /// from the domain box.
-fn mean_pressure(sim: &Simulation, phase: u8, c: V2, r0: f64, r1: f64, wall_gap: f64) -> f64 {
+pub(crate) fn mean_pressure(
+    sim: &Simulation,
+    phase: u8,
+    c: V2,
+    r0: f64,
+    r1: f64,
+    wall_gap: f64,
+) -> f64 {
     let f = &sim.fluid;
     let (lo, hi) = (sim.case.domain.min, sim.case.domain.max);
     let (mut s, mut n) = (0.0, 0usize);

@@ -1,0 +1,163 @@
+//! A square of one fluid inside another relaxing under surface tension to a disk, with a
+//! consistent weakly compressible EOS (the rule is in each case file): the drop of Morris
+//! (2000) and Adami et al. (2010) at a density ratio of 1, and the paper's square bubble
+//! (Section 3.3) at 0.1. At the end the body must be round by its contour (circularity
+//! within 1 % of 1), hold the Laplace jump σ/R within 3 %, and have stayed one body. The paper-
+//! parameter square cases (`square-drop`, `square-bubble`) keep their own checks.
+
+use super::surface::mean_pressure;
+use super::{body, body_shape, set, Observer, Profile, Registered, Series};
+use crate::results::{Check, CheckSpec, Expect};
+use solver::case::Case;
+use solver::scheme::Simulation;
+
+/// The registered cases; the body is phase 1 (the second `[[phases]]`) in both files.
+pub fn register() -> Vec<Registered> {
+    vec![
+        Registered {
+            name: "square-drop-in-fluid",
+            summary: "square drop in a fluid of equal density relaxing to a disk, consistent EOS (Morris 2000; Adami et al. 2010)",
+            file: "validation/cases/square-drop-in-fluid.toml",
+            toml: include_str!("../../cases/square-drop-in-fluid.toml"),
+            variant: vec![],
+            profile: drop_profile,
+            observer: |c| Box::new(Rounding::new(c, 1)),
+        },
+        Registered {
+            name: "square-bubble-consistent",
+            summary: "the paper's square bubble (Sec. 3.3, ratio 0.1) relaxing to a disk, consistent EOS",
+            file: "validation/cases/square-bubble-consistent.toml",
+            toml: include_str!("../../cases/square-bubble-consistent.toml"),
+            variant: vec![],
+            profile: bubble_profile,
+            observer: |c| Box::new(Rounding::new(c, 1)),
+        },
+    ]
+}
+
+/// quick: Δx = 2.5 cm to 0.3 s; standard and paper: the file (Δx = 1.25 cm to 1 s).
+fn drop_profile(p: Profile) -> Vec<(String, String)> {
+    match p {
+        Profile::Quick => vec![set("numerics.dx", 0.025), set("time.end", 0.3)],
+        Profile::Standard | Profile::Paper => vec![],
+    }
+}
+
+/// quick: Δx = 1/16 m (the coarsest at which liquid lies beyond R + 3h and 3h from the
+/// walls, where the outside pressure is measured) to 0.5 s; standard and paper: the file
+/// (Δx = 0.05 m to 3 s).
+fn bubble_profile(p: Profile) -> Vec<(String, String)> {
+    match p {
+        Profile::Quick => vec![set("numerics.dx", 0.0625), set("time.end", 0.5)],
+        Profile::Standard | Profile::Paper => vec![],
+    }
+}
+
+/// Samples the body's contour circularity, integrity, area radius, pressure jump and the
+/// largest speed.
+pub struct Rounding {
+    phase: u8,
+    sigma: f64,
+    h: f64,
+}
+
+impl Rounding {
+    fn new(case: &Case, phase: u8) -> Rounding {
+        Rounding {
+            phase,
+            sigma: case
+                .physics
+                .surface_tension
+                .as_ref()
+                .map_or(0.0, |s| s.sigma()),
+            h: case.numerics.eta * case.numerics.dx,
+        }
+    }
+}
+
+impl Observer for Rounding {
+    fn columns(&self) -> Vec<String> {
+        [
+            "circularity",
+            "integrity",
+            "radius",
+            "pressure_jump",
+            "max_speed",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    }
+
+    fn sample(&mut self, sim: &Simulation) -> Vec<f64> {
+        let b = body(sim, self.phase);
+        let shape = body_shape(sim, self.phase);
+        let r = (shape.outline.area / std::f64::consts::PI).sqrt();
+        let p_in = mean_pressure(sim, self.phase, b.centre, 0.0, 0.5 * r, 0.0);
+        let p_out = mean_pressure(
+            sim,
+            1 - self.phase,
+            b.centre,
+            r + 3.0 * self.h,
+            f64::INFINITY,
+            3.0 * self.h,
+        );
+        let vmax = sim.fluid.vel.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        vec![
+            shape.outline.circularity,
+            shape.integrity,
+            r,
+            p_in - p_out,
+            vmax,
+        ]
+    }
+
+    fn checks(&self, s: &Series) -> Vec<Check> {
+        let col = |n: &str| s.column(n).unwrap_or_default();
+        let t = col("t");
+        let n = t.len();
+        let tail = |v: Vec<f64>| -> f64 {
+            let k = n - (n / 5).max(1).min(n);
+            let v = &v[k..];
+            v.iter().sum::<f64>() / v.len() as f64
+        };
+        if n == 0 {
+            return Vec::new();
+        }
+        let t_end = t[n - 1];
+        let r = tail(col("radius"));
+        let worst_integrity = col("integrity").into_iter().fold(1.0, f64::min);
+        vec![
+            Check::from(CheckSpec {
+                id: "circularity@end".into(),
+                metric: "contour circularity 2(πA)^½/P of the body at the end".into(),
+                at: Some(t_end),
+                value: col("circularity")[n - 1],
+                expect: Expect::abs(1.0, 0.01),
+                unit: "-".into(),
+                source: "a body at rest under surface tension alone is a disk (circularity 1)".into(),
+                basis: "measurement error: the contour of sampled disks reads 1 within 0.5 % (metrics::contour tests); 1 % leaves the rest for a residual oscillation (a value above 1 is a measurement error of a coarse contour, so it is judged both ways)".into(),
+            }),
+            Check::from(CheckSpec {
+                id: "pressure_jump@end".into(),
+                metric: "mean p inside (r < R/2) minus outside (r > R + 3h, 3h from the walls), last 20 % of the run".into(),
+                at: Some(t_end),
+                value: tail(col("pressure_jump")),
+                expect: Expect::rel(self.sigma / r, 0.03),
+                unit: "Pa".into(),
+                source: "Laplace law in 2D: Δp = σ/R, R from the body's area".into(),
+                basis: "discretisation error measured: the two-phase Laplace drops at R/Δx = 12.5 and 25 hold Δp within +2.6 % and −2.4 % (docs/model.md)".into(),
+            }),
+            Check::from(CheckSpec {
+                id: "integrity".into(),
+                metric: "smallest share of the body's particles in its largest cluster over the run".into(),
+                at: None,
+                value: worst_integrity,
+                expect: Expect::at_least(crate::metrics::cluster::INTEGRITY_THRESHOLD, 0.0),
+                unit: "-".into(),
+                source: "the body stays one body".into(),
+                basis: "the body-integrity threshold of the harness (metrics::cluster)".into(),
+            }),
+        ]
+    }
+}
