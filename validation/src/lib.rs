@@ -6,6 +6,7 @@
 pub mod cases;
 pub mod compare;
 pub mod convergence;
+pub mod ensemble;
 pub mod metrics;
 pub mod plots;
 pub mod report;

@@ -83,6 +83,12 @@ struct Common {
     /// output time.
     #[arg(long)]
     vtk: bool,
+    /// Run each case N times, members 1..N from initial positions perturbed by at most
+    /// 1e-6 Δx (seeded, deterministic; member 0 unperturbed, written where a single run
+    /// writes, the others in OUT/CASE/ensemble/member-K): a check passes or fails only where
+    /// every member agrees, else it is inconclusive.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    ensemble: u64,
 }
 
 #[derive(Args)]
@@ -154,6 +160,7 @@ fn job_for(name: &str, c: &Common) -> Result<Job<'static>, Box<CaseResult>> {
             checkpoint_every: None,
             resume: false,
             vtk: c.vtk,
+            member: 0,
         });
     }
     let path = Path::new(name);
@@ -174,6 +181,7 @@ fn job_for(name: &str, c: &Common) -> Result<Job<'static>, Box<CaseResult>> {
             checkpoint_every: None,
             resume: false,
             vtk: c.vtk,
+            member: 0,
         });
     }
     let names: Vec<&str> = cases::registry().iter().map(|r| r.name).collect();
@@ -216,6 +224,7 @@ fn result_lines(r: &CaseResult) -> String {
         Status::Pass => "pass".to_string(),
         Status::Fail => "FAIL".to_string(),
         Status::Unresolved => "UNRESOLVED".to_string(),
+        Status::Inconclusive => "INCONCLUSIVE".to_string(),
         Status::Diverged => {
             let d = r
                 .divergence
@@ -238,6 +247,14 @@ fn result_lines(r: &CaseResult) -> String {
         r.particle_steps_per_second,
         r.wall_seconds
     );
+    for c in r.checks.iter().filter(|c| c.inconclusive.is_some()) {
+        let _ = writeln!(
+            text,
+            "    inconclusive {}: {}",
+            c.id,
+            c.inconclusive.as_deref().unwrap_or("")
+        );
+    }
     for c in r.checks.iter().filter(|c| c.unresolved.is_some()) {
         let _ = writeln!(
             text,
@@ -429,18 +446,47 @@ fn list() -> ExitCode {
     ExitCode::SUCCESS
 }
 
-/// `run`: one case.
+/// `run`: one case (an ensemble of it with `--ensemble`).
 fn run(a: RunArgs) -> ExitCode {
-    let result = match job_for(&a.case, &a.common) {
-        Ok(mut job) => {
-            job.checkpoint_every = a.checkpoint_every;
-            job.resume = a.resume;
-            runner::run(job, &a.common.out, &runner::Display::new(a.common.quiet))
-        }
-        Err(r) => *r,
-    };
+    let display = runner::Display::new(a.common.quiet);
+    let members = a.common.ensemble;
+    let threads = rayon::current_num_threads();
+    let tasks: Vec<(String, u64)> = (0..members).map(|k| (a.case.clone(), k)).collect();
+    let ran = runner::concurrent::run(
+        &tasks,
+        1,
+        threads,
+        |(name, k)| match job_for(name, &a.common) {
+            Ok(mut job) => {
+                job.checkpoint_every = a.checkpoint_every;
+                job.resume = a.resume;
+                job.member = *k;
+                runner::run(job, &a.common.out, &display)
+            }
+            Err(r) => *r,
+        },
+        |_, _| {},
+    );
+    let result = combined(ran, members, &a.common.out);
     print_result(&result);
     exit_for(std::slice::from_ref(&result))
+}
+
+/// The result of one case from its members' (in order, member 0 first): member 0's alone,
+/// or with `members` > 1 their combination ([`validation::ensemble::combine`]), written over
+/// member 0's `result.json`.
+fn combined(ran: Vec<CaseResult>, members: u64, out: &Path) -> CaseResult {
+    if members == 1 {
+        return ran.into_iter().next().expect("one member");
+    }
+    let r = validation::ensemble::combine(&ran);
+    if let Ok(text) = serde_json::to_string_pretty(&r) {
+        let _ = validation::results::write_atomic(
+            &out.join(&r.case).join("result.json"),
+            text.as_bytes(),
+        );
+    }
+    r
 }
 
 /// `all`: every case of the shard (`--jobs` of them at a time, the largest first), the
@@ -457,20 +503,44 @@ fn all(a: AllArgs) -> ExitCode {
     let threads = (rayon::current_num_threads() / jobs).max(1);
     let order = largest_first(&mine, &a.common);
     let display = runner::Display::new(a.common.quiet);
+    let members = a.common.ensemble;
+    let tasks: Vec<(String, u64)> = order
+        .iter()
+        .flat_map(|n| (0..members).map(move |k| (n.clone(), k)))
+        .collect();
     let ran = runner::concurrent::run(
-        &order,
+        &tasks,
         jobs,
         threads,
-        |name| match job_for(name, &a.common) {
-            Ok(job) => runner::run(job, &a.common.out, &display),
+        |(name, k)| match job_for(name, &a.common) {
+            Ok(mut job) => {
+                job.member = *k;
+                runner::run(job, &a.common.out, &display)
+            }
             Err(r) => *r,
         },
-        |r| display.println(&result_lines(r)),
+        |(_, k), r| {
+            if members == 1 {
+                display.println(&result_lines(r));
+            } else {
+                display.println(&format!("  {} member {k}: done\n", r.case));
+            }
+        },
     );
-    let mut results: Vec<CaseResult> = mine
-        .iter()
-        .filter_map(|n| ran.iter().find(|r| &r.case == n).cloned())
-        .collect();
+    let mut results: Vec<CaseResult> = Vec::new();
+    for n in &mine {
+        let of_case: Vec<CaseResult> = tasks
+            .iter()
+            .zip(&ran)
+            .filter(|((name, _), _)| name == n)
+            .map(|(_, r)| r.clone())
+            .collect();
+        let r = combined(of_case, members, &a.common.out);
+        if members > 1 {
+            print_result(&r);
+        }
+        results.push(r);
+    }
     results.extend(derive_all(&a.common.out));
     match read_results(&a.common.out).and_then(|all| validation::report::write(&a.common.out, &all))
     {

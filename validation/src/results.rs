@@ -55,6 +55,41 @@ pub struct Check {
     /// failed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub unresolved: Option<String>,
+    /// The values of an ensemble's members (member 0, the unperturbed run, first), when the
+    /// case ran as one ([`crate::ensemble`]); `value` and `pass` are member 0's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ensemble: Option<Spread>,
+    /// Why the check is inconclusive: the ensemble's members disagree on its verdict. Then
+    /// `pass` is false and the check counts neither as passed nor as failed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inconclusive: Option<String>,
+}
+
+/// An ensemble's values of one check.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Spread {
+    /// Each member's value, member 0 first (NaN where the member has no such check).
+    #[serde(deserialize_with = "nan_vec_if_null")]
+    pub values: Vec<f64>,
+    /// Mean of the finite values.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub mean: f64,
+    /// Smallest value.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub min: f64,
+    /// Largest value.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub max: f64,
+    /// Members whose check passed.
+    pub passed: usize,
+}
+
+/// Reads numbers that serde_json wrote as `null` because they were NaN.
+fn nan_vec_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+    Ok(Vec::<Option<f64>>::deserialize(d)?
+        .into_iter()
+        .map(|v| v.unwrap_or(f64::NAN))
+        .collect())
 }
 
 impl Check {
@@ -66,13 +101,15 @@ impl Check {
 
     /// Whether the check was judged and failed.
     pub fn failed(&self) -> bool {
-        !self.pass && self.unresolved.is_none()
+        !self.pass && self.unresolved.is_none() && self.inconclusive.is_none()
     }
 
-    /// The verdict's name: pass, fail or unresolved.
+    /// The verdict's name: pass, fail, unresolved or inconclusive.
     pub fn verdict(&self) -> &'static str {
         if self.unresolved.is_some() {
             "unresolved"
+        } else if self.inconclusive.is_some() {
+            "inconclusive"
         } else if self.pass {
             "pass"
         } else {
@@ -82,10 +119,13 @@ impl Check {
 }
 
 /// The status of a case that ran to its end, from its checks: fail when any failed, else
-/// unresolved when any could not be judged, else pass.
+/// inconclusive when an ensemble's members disagreed on any, else unresolved when any could
+/// not be judged, else pass.
 pub fn status_of(checks: &[Check]) -> Status {
     if checks.iter().any(Check::failed) {
         Status::Fail
+    } else if checks.iter().any(|c| c.inconclusive.is_some()) {
+        Status::Inconclusive
     } else if checks.iter().any(|c| c.unresolved.is_some()) {
         Status::Unresolved
     } else {
@@ -181,6 +221,8 @@ impl From<CheckSpec> for Check {
             source: c.source,
             basis: c.basis,
             unresolved: None,
+            ensemble: None,
+            inconclusive: None,
         }
     }
 }
@@ -196,6 +238,9 @@ pub enum Status {
     /// Ran to the end, no check failed, but at least one could not be judged because the run
     /// does not resolve what it measures.
     Unresolved,
+    /// An ensemble whose members disagree: on a check's verdict (and no check failed in all
+    /// of them), or on whether the run reached its end.
+    Inconclusive,
     /// Stopped by a health check.
     Diverged,
     /// Could not start (bad case file, set-up error, I/O).

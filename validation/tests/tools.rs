@@ -173,3 +173,54 @@ fn merged_shards_equal_one_unsharded_run() {
     }
     let _ = (std::fs::remove_dir_all(&a), std::fs::remove_dir_all(&b));
 }
+
+/// `run --ensemble 3`: member 0 writes what a single run writes, bitwise; members 1 and 2
+/// run from perturbed positions in `ensemble/member-K`; every check of `result.json` carries
+/// the three values, member 0's first, and a verdict the members agree on or
+/// `inconclusive`.
+#[test]
+fn an_ensemble_keeps_member_zero_bitwise_and_judges_each_check_by_all_members() {
+    let case = "laplace-drop-coarse";
+    let run = |out: &PathBuf, extra: &[&str]| {
+        let st = bin()
+            .args(["run", case, "--profile", "quick", "--quiet", "--out"])
+            .arg(out)
+            .args(extra)
+            .status()
+            .unwrap();
+        assert!(matches!(st.code(), Some(0..=1)), "{st:?}");
+    };
+    let (single, ens) = (tmp("single"), tmp("ensemble"));
+    run(&single, &[]);
+    run(&ens, &["--ensemble", "3"]);
+    for f in ["series.csv", "snapshot_final.csv"] {
+        let a = std::fs::read(single.join(case).join(f)).unwrap();
+        let b = std::fs::read(ens.join(case).join(f)).unwrap();
+        assert!(a == b, "member 0's {f} differs from the single run's");
+        let m1 = std::fs::read(ens.join(case).join("ensemble/member-1").join(f)).unwrap();
+        assert!(m1 != a, "member 1's {f} equals member 0's: no perturbation");
+        assert!(ens.join(case).join("ensemble/member-2").join(f).is_file());
+    }
+    let r: validation::results::CaseResult =
+        serde_json::from_str(&std::fs::read_to_string(ens.join(case).join("result.json")).unwrap())
+            .unwrap();
+    let s: validation::results::CaseResult = serde_json::from_str(
+        &std::fs::read_to_string(single.join(case).join("result.json")).unwrap(),
+    )
+    .unwrap();
+    assert!(!r.checks.is_empty());
+    for (c, one) in r.checks.iter().zip(&s.checks) {
+        let spread = c.ensemble.as_ref().expect("the members' values");
+        assert_eq!(spread.values.len(), 3);
+        assert_eq!(spread.values[0].to_bits(), one.value.to_bits());
+        let agree = spread.passed == 0 || spread.passed == 3;
+        assert_eq!(c.inconclusive.is_none(), agree, "{}", c.id);
+        if agree {
+            assert_eq!(c.pass, spread.passed == 3, "{}", c.id);
+        } else {
+            assert!(!c.pass && !c.failed(), "{}", c.id);
+        }
+    }
+    let _ = std::fs::remove_dir_all(single);
+    let _ = std::fs::remove_dir_all(ens);
+}

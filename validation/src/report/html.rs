@@ -18,6 +18,7 @@ pub fn status_name(s: Status) -> &'static str {
         Status::Pass => "pass",
         Status::Fail => "fail",
         Status::Unresolved => "unresolved",
+        Status::Inconclusive => "inconclusive",
         Status::Diverged => "diverged",
         Status::Error => "error",
     }
@@ -27,7 +28,7 @@ pub fn status_name(s: Status) -> &'static str {
 pub const CSS: &str = "body { font-family: sans-serif; margin: 1em; max-width: 70em; } \
 table { border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; } \
 td, th { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: left; vertical-align: top; } \
-.pass { color: #066; font-weight: bold; } .fail, .diverged, .error { color: #b00; font-weight: bold; } .unresolved { color: #a60; font-weight: bold; } \
+.pass { color: #066; font-weight: bold; } .fail, .diverged, .error { color: #b00; font-weight: bold; } .unresolved, .inconclusive { color: #a60; font-weight: bold; } \
 .scroll { overflow-x: auto; } small { color: #555; } img { max-width: 100%; height: auto; } \
 pre { overflow-x: auto; background: #f6f6f6; padding: 0.5em; font-size: 0.8em; }";
 
@@ -102,6 +103,7 @@ pub fn checks_table(c: &CaseResult) -> String {
                 k.verdict(),
                 k.unresolved
                     .as_deref()
+                    .or(k.inconclusive.as_deref())
                     .map_or(String::new(), |w| format!("<br><small>{}</small>", esc(w))),
                 esc(&k.source),
                 esc(&k.basis)

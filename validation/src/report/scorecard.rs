@@ -47,7 +47,9 @@ pub fn page(results: &[CaseResult]) -> String {
                 None => h.push_str("<td>not run</td>"),
                 Some(r) => {
                     let stable = match r.status {
-                        Status::Pass | Status::Fail | Status::Unresolved => "stable".to_string(),
+                        Status::Pass | Status::Fail | Status::Unresolved | Status::Inconclusive => {
+                            "stable".to_string()
+                        }
                         Status::Diverged => format!(
                             "diverged at t = {}",
                             r.divergence.as_ref().map_or("?".into(), |d| num(d.time))

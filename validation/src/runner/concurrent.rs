@@ -9,23 +9,25 @@ use crate::results::CaseResult;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-/// Runs `run_one` on every name, `workers` at a time, each in a pool of `threads` threads;
-/// `done` sees each result as it finishes. The results come back in the order of `names`.
-pub fn run<F, D>(
-    names: &[String],
+/// Runs `run_one` on every task, `workers` at a time, each in a pool of `threads` threads;
+/// `done` sees each task and its result as it finishes. The results come back in the order
+/// of `tasks`.
+pub fn run<T, F, D>(
+    tasks: &[T],
     workers: usize,
     threads: usize,
     run_one: F,
     done: D,
 ) -> Vec<CaseResult>
 where
-    F: Fn(&str) -> CaseResult + Sync,
-    D: Fn(&CaseResult) + Sync,
+    T: Sync,
+    F: Fn(&T) -> CaseResult + Sync,
+    D: Fn(&T, &CaseResult) + Sync,
 {
     let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<CaseResult>>> = Mutex::new(vec![None; names.len()]);
+    let results: Mutex<Vec<Option<CaseResult>>> = Mutex::new(vec![None; tasks.len()]);
     std::thread::scope(|s| {
-        for _ in 0..workers.clamp(1, names.len().max(1)) {
+        for _ in 0..workers.clamp(1, tasks.len().max(1)) {
             s.spawn(|| {
                 let pool = rayon::ThreadPoolBuilder::new()
                     .num_threads(threads.max(1))
@@ -33,9 +35,9 @@ where
                     .expect("a case's thread pool can be built");
                 loop {
                     let k = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(name) = names.get(k) else { break };
-                    let r = pool.install(|| run_one(name));
-                    done(&r);
+                    let Some(task) = tasks.get(k) else { break };
+                    let r = pool.install(|| run_one(task));
+                    done(task, &r);
                     results.lock().expect("no worker panicked")[k] = Some(r);
                 }
             });
@@ -64,14 +66,14 @@ mod tests {
             &names,
             3,
             2,
-            |name| {
+            |name: &String| {
                 let k: u64 = name[5..].parse().unwrap();
                 std::thread::sleep(std::time::Duration::from_millis(10 * (7 - k)));
                 let mut r = crate::runner::error_result(name, Profile::Quick, String::new());
                 r.threads = rayon::current_num_threads();
                 r
             },
-            |r| seen.lock().unwrap().push(r.case.clone()),
+            |_, r| seen.lock().unwrap().push(r.case.clone()),
         );
         let got: Vec<&str> = results.iter().map(|r| r.case.as_str()).collect();
         let want: Vec<&str> = names.iter().map(String::as_str).collect();

@@ -42,6 +42,10 @@ pub struct Job<'a> {
     pub resume: bool,
     /// Write ParaView files (`vtk/particles_*.vtk`, `particles.pvd`) at every output time.
     pub vtk: bool,
+    /// Ensemble member: 0 runs the case as it is, k ≥ 1 from positions perturbed by
+    /// [`crate::ensemble::perturb`], writing to [`crate::ensemble::member_dir`] in the case
+    /// folder.
+    pub member: u64,
 }
 
 /// The commit of the working tree, or "unknown".
@@ -130,7 +134,11 @@ struct Running<'a> {
 pub fn run(job: Job, out: &Path, display: &Display) -> CaseResult {
     let start = Instant::now();
     let (profile, file, resume) = (job.profile, job.file.clone(), job.resume);
-    let dir = out.join(&job.name);
+    let dir = match job.member {
+        0 => out.join(&job.name),
+        k => out.join(&job.name).join(crate::ensemble::member_dir(k)),
+    };
+    let member = job.member;
     if let Err(e) = std::fs::create_dir_all(&dir) {
         return error_result(
             &job.name,
@@ -148,7 +156,7 @@ pub fn run(job: Job, out: &Path, display: &Display) -> CaseResult {
         checkpoint_every: job.checkpoint_every,
         vtk: job.vtk,
     };
-    let (mut sim, mut record, fresh) = match r.start(&file, resume, display) {
+    let (mut sim, mut record, fresh) = match r.start(&file, resume, member, display) {
         Ok(x) => x,
         Err(message) => return error_result(&r.name, profile, message),
     };
@@ -163,6 +171,7 @@ impl Running<'_> {
         &mut self,
         file: &str,
         resume: bool,
+        member: u64,
         display: &Display,
     ) -> Result<(Simulation, Record, bool), String> {
         let mut columns = vec!["t".to_string()];
@@ -181,7 +190,8 @@ impl Running<'_> {
             }
             return Ok((sim, record, false));
         }
-        let sim = Simulation::new_named(&self.case, file).map_err(|e| e.to_string())?;
+        let mut sim = Simulation::new_named(&self.case, file).map_err(|e| e.to_string())?;
+        crate::ensemble::perturb(&mut sim, member);
         let mut record = Record {
             series: Series {
                 columns,

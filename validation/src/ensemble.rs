@@ -1,0 +1,210 @@
+//! Ensembles: a case run N times from initial positions that differ by a seeded,
+//! deterministic perturbation of order 10⁻⁶ Δx (member 0 unperturbed, so a single run is
+//! bitwise as without an ensemble), and one verdict per check from its members: pass or
+//! fail only where every member agrees, else `inconclusive` with the spread shown. A verdict
+//! that flips with round-off-sized changes of the initial state is no verdict.
+
+use crate::results::{status_of, CaseResult, Check, Spread, Status};
+use solver::particles::V2;
+use solver::scheme::Simulation;
+
+/// Largest displacement of a perturbed member's particles in each direction, in Δx.
+pub const AMPLITUDE: f64 = 1e-6;
+
+/// The folder of member `k`'s outputs inside the case's folder (member 0 writes to the case
+/// folder itself).
+pub fn member_dir(k: u64) -> String {
+    format!("ensemble/member-{k}")
+}
+
+/// SplitMix64 (Steele, Lea & Flood 2014): one well-mixed 64-bit word from a counter.
+fn splitmix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// A number in [−1, 1) from a word.
+fn unit(w: u64) -> f64 {
+    (w >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+}
+
+/// Moves every fluid particle of member `k` (k ≥ 1) by up to [`AMPLITUDE`] Δx in x and y,
+/// each offset a function of (k, the particle's id) alone, so the same member is the same
+/// whatever the particles' order; then recomputes the derivatives. Member 0 is left alone.
+pub fn perturb(sim: &mut Simulation, k: u64) {
+    if k == 0 {
+        return;
+    }
+    let a = AMPLITUDE * sim.case.numerics.dx;
+    let f = &mut sim.fluid;
+    for (p, &id) in f.pos.iter_mut().zip(&f.id) {
+        let seed = splitmix64(k.wrapping_mul(0x1_0000_0001) ^ u64::from(id));
+        let (wx, wy) = (splitmix64(seed), splitmix64(seed ^ 0xA5A5_A5A5));
+        *p += V2::new(unit(wx), unit(wy)) * a;
+    }
+    sim.compute_derivatives();
+}
+
+/// One result from the members' results (member 0 first): member 0's, each check with the
+/// members' values and the verdict they agree on, or `inconclusive`.
+pub fn combine(members: &[CaseResult]) -> CaseResult {
+    let mut out = members[0].clone();
+    let n = members.len();
+    for c in out.checks.iter_mut() {
+        combine_check(c, members);
+    }
+    let ran = |r: &CaseResult| !matches!(r.status, Status::Diverged | Status::Error);
+    let all_ran = members.iter().all(ran);
+    let none_ran = !members.iter().any(ran);
+    out.status = if all_ran {
+        status_of(&out.checks)
+    } else if none_ran {
+        out.status
+    } else {
+        Status::Inconclusive
+    };
+    let statuses: Vec<&str> = members
+        .iter()
+        .map(|r| crate::report::html::status_name(r.status))
+        .collect();
+    let info = serde_json::json!({
+        "members": n,
+        "amplitude_dx": AMPLITUDE,
+        "statuses": statuses,
+    });
+    match &mut out.extra {
+        serde_json::Value::Object(m) => {
+            m.insert("ensemble".into(), info);
+        }
+        other => *other = serde_json::json!({ "ensemble": info }),
+    }
+    out
+}
+
+/// Gives `c` (member 0's check) the members' spread and their joint verdict.
+fn combine_check(c: &mut Check, members: &[CaseResult]) {
+    let n = members.len();
+    let theirs: Vec<Option<&Check>> = members
+        .iter()
+        .map(|m| m.checks.iter().find(|k| k.id == c.id))
+        .collect();
+    let values: Vec<f64> = theirs
+        .iter()
+        .map(|k| k.map_or(f64::NAN, |k| k.value))
+        .collect();
+    let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    let (min, max) = finite
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let passed = theirs.iter().filter(|k| k.is_some_and(|k| k.pass)).count();
+    c.ensemble = Some(Spread {
+        mean: finite.iter().sum::<f64>() / finite.len().max(1) as f64,
+        min: if finite.is_empty() { f64::NAN } else { min },
+        max: if finite.is_empty() { f64::NAN } else { max },
+        values,
+        passed,
+    });
+    if c.unresolved.is_some() {
+        return;
+    }
+    if let Some(why) = theirs.iter().flatten().find_map(|k| k.unresolved.clone()) {
+        c.mark_unresolved(&format!("in a member of the ensemble: {why}"));
+        return;
+    }
+    let failed = theirs.iter().filter(|k| k.is_some_and(|k| !k.pass)).count();
+    if passed == n || failed == n {
+        c.pass = passed == n;
+    } else {
+        c.pass = false;
+        c.inconclusive = Some(format!(
+            "the ensemble's members disagree: {passed} of {n} pass, values {} to {}",
+            crate::report::html::num(min),
+            crate::report::html::num(max)
+        ));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn result(values: &[(f64, bool)]) -> CaseResult {
+        let mut r = crate::runner::error_result("c", crate::cases::Profile::Quick, String::new());
+        r.status = Status::Pass;
+        r.checks = values
+            .iter()
+            .enumerate()
+            .map(|(k, &(v, pass))| {
+                let mut c = Check::from(crate::results::CheckSpec {
+                    id: format!("k{k}"),
+                    metric: String::new(),
+                    at: None,
+                    value: v,
+                    expect: crate::results::Expect::abs(0.0, 1.0),
+                    unit: "-".into(),
+                    source: String::new(),
+                    basis: String::new(),
+                });
+                c.pass = pass;
+                c
+            })
+            .collect();
+        r.status = status_of(&r.checks);
+        r
+    }
+
+    /// Members that agree keep the verdict; members that disagree make the check (and the
+    /// case) inconclusive, counted neither as pass nor as fail; the spread is member 0 first.
+    #[test]
+    fn agreeing_members_keep_the_verdict_and_disagreeing_ones_are_inconclusive() {
+        let members = [
+            result(&[(0.5, true), (2.0, false), (0.9, true)]),
+            result(&[(0.6, true), (2.1, false), (1.1, false)]),
+            result(&[(0.4, true), (2.2, false), (0.8, true)]),
+        ];
+        let r = combine(&members);
+        let v: Vec<&str> = r.checks.iter().map(Check::verdict).collect();
+        assert_eq!(v, ["pass", "fail", "inconclusive"]);
+        assert_eq!(r.status, Status::Fail);
+        let s = r.checks[2].ensemble.as_ref().unwrap();
+        assert_eq!(s.values, vec![0.9, 1.1, 0.8]);
+        assert_eq!((s.min, s.max, s.passed), (0.8, 1.1, 2));
+        assert!(!r.checks[2].failed());
+        let only_disagreeing = combine(&[result(&[(0.9, true)]), result(&[(1.1, false)])]);
+        assert_eq!(only_disagreeing.status, Status::Inconclusive);
+    }
+
+    /// Member 0 is untouched; member k moves every particle by at most the amplitude, the
+    /// same on a rerun, differently from another member.
+    #[test]
+    fn perturbations_are_small_deterministic_and_differ_between_members() {
+        let case = crate::cases::find("still-tank")
+            .unwrap()
+            .load(crate::cases::Profile::Quick, &[])
+            .unwrap();
+        let base = Simulation::new(&case).unwrap();
+        let moved = |k: u64| {
+            let mut sim = base.clone();
+            perturb(&mut sim, k);
+            sim.fluid.pos
+        };
+        let dx = case.numerics.dx;
+        assert_eq!(moved(0), base.fluid.pos);
+        let (one, again, two) = (moved(1), moved(1), moved(2));
+        assert_eq!(one, again);
+        assert_ne!(one, two);
+        let largest = one
+            .iter()
+            .zip(&base.fluid.pos)
+            .map(|(a, b)| (a - b).abs().max())
+            .fold(0.0, f64::max);
+        assert!(
+            largest <= AMPLITUDE * dx && largest > 0.5 * AMPLITUDE * dx,
+            "{largest}"
+        );
+    }
+}
