@@ -142,6 +142,16 @@ const EDITS: &[(&str, &str, &str)] = &[
         "eta = 1.3\ndensity_diffusion_form = \"molteni\"",
     ),
     (
+        "unknown kernel correction",
+        "eta = 1.3",
+        "eta = 1.3\nkernel_correction = \"shepard\"",
+    ),
+    (
+        "unknown viscosity mean",
+        "eta = 1.3",
+        "eta = 1.3\nviscosity_mean = \"geometric\"",
+    ),
+    (
         "wall guard not a boolean",
         "sides = [\"left\", \"right\", \"bottom\", \"top\"] }",
         "sides = [\"left\", \"right\", \"bottom\", \"top\"], guard = \"yes\" }",

@@ -270,6 +270,19 @@ pub enum Viscosity {
     Morris1997,
 }
 
+/// The pair viscosity of the Morris et al. (1997) term across two phases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ViscosityMean {
+    /// μ_i + μ_j (twice the arithmetic mean), as Morris et al. (1997) write it.
+    #[default]
+    Arithmetic,
+    /// 4 μ_i μ_j/(μ_i + μ_j) (twice the harmonic mean; Hu & Adams 2006, J. Comput. Phys.
+    /// 213:844): continuity of the shear stress across an interface; equal to the
+    /// arithmetic form within one phase.
+    Harmonic,
+}
+
 /// The density-diffusion term D_i = δ h c0 Σ_j ψ_ij (x_j − x_i)·∇_iW_ij/|x_j − x_i|² V_j,
 /// summed over the particle's own phase only.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -344,6 +357,9 @@ pub struct Numerics {
     /// Viscous term.
     #[serde(default)]
     pub viscosity: Viscosity,
+    /// Pair viscosity of the Morris term between phases.
+    #[serde(default)]
+    pub viscosity_mean: ViscosityMean,
     /// Monaghan (1992) artificial viscosity α, dimensionless; 0 switches it off.
     #[serde(default)]
     pub artificial_viscosity: f64,

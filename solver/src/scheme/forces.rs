@@ -40,6 +40,8 @@ struct PairCols<'a> {
     grad_rho: &'a [V2],
     /// The kernel gradient correction L ([`super::kernel_correction`]) when on, else empty.
     correction: &'a [Sym2],
+    /// The Morris term's pair viscosity is 4μ_iμ_j/(μ_i + μ_j) instead of μ_i + μ_j.
+    harmonic: bool,
 }
 
 /// What the force pass knows of particle i.
@@ -214,7 +216,12 @@ fn fluid_pairs<
         if !STRAIN_VISCOSITY {
             // (μ_i + μ_j)/(ρ_i ρ_j) (r·∇W)/(r² + 0.01 h²), times m_j for i and m_i for j.
             let muj = c.phases[phj as usize].mu;
-            let k = (me.mu + muj) * (me.inv_rho * c.inv_rho[j]) * q;
+            let mu_pair = if c.harmonic && phj != me.phase && me.mu + muj > 0.0 {
+                4.0 * me.mu * muj / (me.mu + muj)
+            } else {
+                me.mu + muj
+            };
+            let k = mu_pair * (me.inv_rho * c.inv_rho[j]) * q;
             let (kx, ky) = (k * vx, k * vy);
             ax = mj.mul_add(kx, ax);
             ay = mj.mul_add(ky, ay);
@@ -308,6 +315,7 @@ pub fn compute<K: Kernel>(
         } else {
             &[]
         },
+        harmonic: s.harmonic_viscosity,
     };
     fluid_pass(s, &cols, inp.fluid_lists, pair_sums);
     let sums = &*pair_sums;

@@ -22,6 +22,8 @@ pub struct Settings {
     pub h_uniform: Option<f64>,
     /// Viscous term.
     pub viscosity: Viscosity,
+    /// Whether the Morris term's pair viscosity is the harmonic form 4μ_iμ_j/(μ_i + μ_j).
+    pub harmonic_viscosity: bool,
     /// Pressure term.
     pub pressure_form: PressureForm,
     /// Monaghan's artificial viscosity α.
@@ -99,6 +101,7 @@ impl Settings {
             smoothing_length: n.smoothing_length,
             h_uniform,
             viscosity: n.viscosity,
+            harmonic_viscosity: n.viscosity_mean == crate::case::ViscosityMean::Harmonic,
             pressure_form: n.pressure_form,
             artificial_viscosity: n.artificial_viscosity,
             density_diffusion: n.density_diffusion,
