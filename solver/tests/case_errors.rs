@@ -142,6 +142,11 @@ const EDITS: &[(&str, &str, &str)] = &[
         "eta = 1.3\ndensity_diffusion_form = \"molteni\"",
     ),
     (
+        "ellipse with a negative semi-axis",
+        "kind = \"circle\", center = [0.5, 0.5], radius = 0.25 }\nlabel",
+        "kind = \"ellipse\", center = [0.5, 0.5], semi_axes = [0.25, -0.1] }\nlabel",
+    ),
+    (
         "unknown kernel correction",
         "eta = 1.3",
         "eta = 1.3\nkernel_correction = \"shepard\"",

@@ -166,6 +166,13 @@ pub enum Shape {
         /// Radius, m.
         radius: f64,
     },
+    /// Axis-aligned ellipse (x − c_x)²/a² + (y − c_y)²/b² < 1.
+    Ellipse {
+        /// Centre, m.
+        center: [f64; 2],
+        /// Semi-axes [a along x, b along y], m.
+        semi_axes: [f64; 2],
+    },
 }
 
 impl Shape {
@@ -178,6 +185,13 @@ impl Shape {
                 let (dx, dy) = (x - center[0], y - center[1]);
                 dx * dx + dy * dy < radius * radius
             }
+            Shape::Ellipse { center, semi_axes } => {
+                let (u, v) = (
+                    (x - center[0]) / semi_axes[0],
+                    (y - center[1]) / semi_axes[1],
+                );
+                u * u + v * v < 1.0
+            }
         }
     }
 
@@ -189,6 +203,10 @@ impl Shape {
                 [center[0] - radius, center[1] - radius],
                 [center[0] + radius, center[1] + radius],
             ),
+            Shape::Ellipse { center, semi_axes } => (
+                [center[0] - semi_axes[0], center[1] - semi_axes[1]],
+                [center[0] + semi_axes[0], center[1] + semi_axes[1]],
+            ),
         }
     }
 
@@ -197,6 +215,7 @@ impl Shape {
         match self {
             Shape::Rectangle { min, max } => (max[0] - min[0]) * (max[1] - min[1]),
             Shape::Circle { radius, .. } => std::f64::consts::PI * radius * radius,
+            Shape::Ellipse { semi_axes, .. } => std::f64::consts::PI * semi_axes[0] * semi_axes[1],
         }
     }
 }

@@ -321,6 +321,12 @@ fn check_shape(file: &str, key: &str, s: &Shape) -> Checked {
             finite(file, &format!("{key}.center[1]"), center[1])?;
             positive(file, &format!("{key}.radius"), *radius)?;
         }
+        Shape::Ellipse { center, semi_axes } => {
+            finite(file, &format!("{key}.center[0]"), center[0])?;
+            finite(file, &format!("{key}.center[1]"), center[1])?;
+            positive(file, &format!("{key}.semi_axes[0]"), semi_axes[0])?;
+            positive(file, &format!("{key}.semi_axes[1]"), semi_axes[1])?;
+        }
     }
     Ok(())
 }

@@ -1,0 +1,63 @@
+//! Block shapes fill the lattice: an ellipse claims exactly the lattice points inside it, its
+//! count matches its area, and cut out of a rectangle it leaves the complement, so the two
+//! blocks together fill the rectangle with no point claimed twice.
+
+use solver::case::Case;
+use solver::scheme::Simulation;
+
+#[test]
+fn an_ellipse_and_its_cut_fill_the_box_once() {
+    let (a, b, cx, cy, dx) = (0.3, 0.15, 0.5, 0.4, 0.01);
+    let text = format!(
+        r#"
+version = 1
+name = "ellipse"
+domain = {{ min = [0.0, 0.0], max = [1.0, 0.8] }}
+[[phases]]
+name = "outer"
+rho0 = 1.0
+mu = 0.0
+eos = {{ p_r = 10.0, gamma = 7.0, p0 = 1.0 }}
+[[phases]]
+name = "inner"
+rho0 = 1.0
+mu = 0.0
+eos = {{ p_r = 10.0, gamma = 7.0, p0 = 1.0 }}
+[[blocks]]
+phase = "outer"
+shape = {{ kind = "rectangle", min = [0.0, 0.0], max = [1.0, 0.8] }}
+cut = [{{ kind = "ellipse", center = [{cx}, {cy}], semi_axes = [{a}, {b}] }}]
+[[blocks]]
+phase = "inner"
+shape = {{ kind = "ellipse", center = [{cx}, {cy}], semi_axes = [{a}, {b}] }}
+[numerics]
+dx = {dx}
+kernel = "wendland_c2"
+eta = 1.3
+[time]
+end = 0.1
+output_interval = 0.1
+step = {{ mode = "adaptive" }}
+"#
+    );
+    let case = Case::from_toml_str(&text, "ellipse.toml", &[]).expect("valid case");
+    let sim = Simulation::new(&case).unwrap();
+    let f = &sim.fluid;
+    assert_eq!(f.len(), 100 * 80, "the two blocks fill the box once");
+    let inside = |p: &solver::particles::V2| {
+        let (u, v) = ((p.x - cx) / a, (p.y - cy) / b);
+        u * u + v * v < 1.0
+    };
+    let mut n_inner = 0;
+    for (p, &ph) in f.pos.iter().zip(&f.phase) {
+        assert_eq!(ph == 1, inside(p), "particle at {p:?} in phase {ph}");
+        n_inner += usize::from(ph == 1);
+    }
+    let area = std::f64::consts::PI * a * b / (dx * dx);
+    println!("ellipse: {n_inner} lattice points, area / Δx² = {area:.1}");
+    assert!(
+        (n_inner as f64 / area - 1.0).abs() < 0.01,
+        "{n_inner} vs {area}"
+    );
+    assert!((case.blocks[1].shape.area() - std::f64::consts::PI * a * b).abs() < 1e-15);
+}
