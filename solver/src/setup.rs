@@ -36,6 +36,10 @@ pub fn build(case: &Case, file: &str) -> Result<(Fluid, WallParticles), CaseErro
     let mut fluid = Fluid::default();
     for (bi, b) in case.blocks.iter().enumerate() {
         let ph = case.phase_index(&b.phase).expect("validated");
+        let velocity_field = b.velocity_field.as_ref().map(|[u, v]| {
+            let parse = |t: &str| crate::case::field::Field::parse(file, "", t).expect("validated");
+            (parse(u), parse(v))
+        });
         let eos = Tait::from_phase(&case.phases[ph]);
         let (blo, bhi) = b.shape.bounds();
         let i0 = (((blo[0] - lo[0]) / dx - 0.5).floor().max(0.0)) as i64;
@@ -75,7 +79,21 @@ pub fn build(case: &Case, file: &str) -> Result<(Fluid, WallParticles), CaseErro
                 fluid.phase.push(ph as u8);
                 fluid.block.push(bi as u16);
                 fluid.pos.push(V2::new(x, y));
-                fluid.vel.push(V2::from(b.velocity));
+                let vel = match &velocity_field {
+                    Some((u, v)) => V2::new(u.at(x, y), v.at(x, y)),
+                    None => V2::from(b.velocity),
+                };
+                if !(vel.x.is_finite() && vel.y.is_finite()) {
+                    return Err(CaseError::invalid(
+                        file,
+                        format!("blocks[{bi}].velocity_field"),
+                        format!(
+                            "gives ({}, {}) at the lattice point ({x:.6}, {y:.6})",
+                            vel.x, vel.y
+                        ),
+                    ));
+                }
+                fluid.vel.push(vel);
                 fluid.rho.push(rho);
                 fluid.mass.push(rho * dx * dx);
                 fluid.p.push(eos.pressure(rho));

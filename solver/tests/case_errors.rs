@@ -147,6 +147,26 @@ const EDITS: &[(&str, &str, &str)] = &[
         "kind = \"ellipse\", center = [0.5, 0.5], semi_axes = [0.25, -0.1] }\nlabel",
     ),
     (
+        "velocity field with an unknown variable",
+        "kind = \"circle\", center = [0.5, 0.5], radius = 0.25 }\nlabel",
+        "kind = \"circle\", center = [0.5, 0.5], radius = 0.25 }\nvelocity_field = [\"t*x\", \"0\"]\nlabel",
+    ),
+    (
+        "velocity field that does not parse",
+        "kind = \"circle\", center = [0.5, 0.5], radius = 0.25 }\nlabel",
+        "kind = \"circle\", center = [0.5, 0.5], radius = 0.25 }\nvelocity_field = [\"0\", \"sin(y\"]\nlabel",
+    ),
+    (
+        "velocity and velocity field both given",
+        "kind = \"circle\", center = [0.5, 0.5], radius = 0.25 }\nlabel",
+        "kind = \"circle\", center = [0.5, 0.5], radius = 0.25 }\nvelocity = [1.0, 0.0]\nvelocity_field = [\"x\", \"y\"]\nlabel",
+    ),
+    (
+        "velocity field not finite at the block",
+        "kind = \"circle\", center = [0.5, 0.5], radius = 0.25 }\nlabel",
+        "kind = \"circle\", center = [0.5, 0.5], radius = 0.25 }\nvelocity_field = [\"1/(x-0.5)\", \"0\"]\nlabel",
+    ),
+    (
         "unknown kernel correction",
         "eta = 1.3",
         "eta = 1.3\nkernel_correction = \"shepard\"",

@@ -1,6 +1,7 @@
 //! Block shapes fill the lattice: an ellipse claims exactly the lattice points inside it, its
 //! count matches its area, and cut out of a rectangle it leaves the complement, so the two
-//! blocks together fill the rectangle with no point claimed twice.
+//! blocks together fill the rectangle with no point claimed twice. Initial velocity fields
+//! given as expressions of x and y are what each particle starts with.
 
 use solver::case::Case;
 use solver::scheme::Simulation;
@@ -60,4 +61,45 @@ step = {{ mode = "adaptive" }}
         "{n_inner} vs {area}"
     );
     assert!((case.blocks[1].shape.area() - std::f64::consts::PI * a * b).abs() < 1e-15);
+}
+
+/// A Taylor-Green field u = sin(2πx) cos(2πy), v = −cos(2πx) sin(2πy) given as
+/// `velocity_field`: every particle starts with the field's value at its position.
+#[test]
+fn a_velocity_field_is_each_particles_initial_velocity() {
+    let text = r#"
+version = 1
+name = "taylor-green"
+domain = { min = [0.0, 0.0], max = [1.0, 1.0] }
+[[phases]]
+name = "water"
+rho0 = 1.0
+mu = 0.01
+eos = { p_r = 100.0, gamma = 7.0, p0 = 10.0 }
+[[blocks]]
+phase = "water"
+shape = { kind = "rectangle", min = [0.0, 0.0], max = [1.0, 1.0] }
+velocity_field = ["sin(2*PI*x)*cos(2*PI*y)", "-cos(2*PI*x)*sin(2*PI*y)"]
+[numerics]
+dx = 0.02
+kernel = "wendland_c2"
+eta = 1.3
+[time]
+end = 0.1
+output_interval = 0.1
+step = { mode = "adaptive" }
+"#;
+    let case = Case::from_toml_str(text, "tg.toml", &[]).expect("valid case");
+    let sim = Simulation::new(&case).unwrap();
+    let tau = 2.0 * std::f64::consts::PI;
+    let mut worst: f64 = 0.0;
+    for (p, v) in sim.fluid.pos.iter().zip(&sim.fluid.vel) {
+        let u = (tau * p.x).sin() * (tau * p.y).cos();
+        let w = -(tau * p.x).cos() * (tau * p.y).sin();
+        worst = worst.max((v.x - u).abs()).max((v.y - w).abs());
+    }
+    assert_eq!(sim.fluid.len(), 2500);
+    assert!(worst < 1e-14, "largest difference {worst}");
+    let back = Case::from_toml_str(&case.to_toml(), "tg.toml", &[]).expect("round trip");
+    assert_eq!(back.blocks[0].velocity_field, case.blocks[0].velocity_field);
 }

@@ -12,6 +12,7 @@
 //! tree between steps 1 and 2, so an overridden value is checked exactly like a written one.
 //! The schema (every section and key) is in `schema`.
 
+pub mod field;
 mod overrides;
 mod schema;
 mod validate;

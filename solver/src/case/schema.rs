@@ -238,6 +238,10 @@ pub struct Block {
     /// Initial velocity [u, v], m/s.
     #[serde(default)]
     pub velocity: [f64; 2],
+    /// Initial velocity as expressions of x and y (m) for [u, v], m/s (see
+    /// [`crate::case::field`]); instead of `velocity`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_field: Option<[String; 2]>,
     /// Free-surface height of this block's hydrostatic column, m; overrides
     /// `initial.hydrostatic.surface` (e.g. a reservoir beside shallower tail water).
     #[serde(default)]

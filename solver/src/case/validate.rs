@@ -165,6 +165,29 @@ impl Case {
             for (c, v) in b.velocity.iter().enumerate() {
                 finite(file, &k(&format!("velocity[{c}]")), *v)?;
             }
+            if let Some(exprs) = &b.velocity_field {
+                if b.velocity != [0.0, 0.0] {
+                    return bad(
+                        file,
+                        &k("velocity_field"),
+                        "give `velocity` or `velocity_field`, not both".into(),
+                    );
+                }
+                let (lo, hi) = b.shape.bounds();
+                let (xm, ym) = (0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]));
+                for (c, text) in exprs.iter().enumerate() {
+                    let key = k(&format!("velocity_field[{c}]"));
+                    let f = super::field::Field::parse(file, &key, text)?;
+                    let v = f.at(xm, ym);
+                    if !v.is_finite() {
+                        return bad(
+                            file,
+                            &key,
+                            format!("`{text}` is {v} at the block's centre ({xm}, {ym})"),
+                        );
+                    }
+                }
+            }
             if let Some(sf) = b.hydrostatic_surface {
                 finite(file, &k("hydrostatic_surface"), sf)?;
                 if self.initial.hydrostatic.is_none() {
