@@ -5,7 +5,7 @@
 //! within 1 % of 1), hold the Laplace jump σ/R within 3 %, and have stayed one body. The paper-
 //! parameter square cases (`square-drop`, `square-bubble`) keep their own checks.
 
-use super::surface::mean_pressure;
+use super::surface::{mean_pressure, sigma};
 use super::{body, body_shape, set, Observer, Profile, Registered, Series};
 use crate::results::{Check, CheckSpec, Expect};
 use solver::case::Case;
@@ -65,11 +65,7 @@ impl Rounding {
     fn new(case: &Case, phase: u8) -> Rounding {
         Rounding {
             phase,
-            sigma: case
-                .physics
-                .surface_tension
-                .as_ref()
-                .map_or(0.0, |s| s.sigma()),
+            sigma: sigma(case),
             h: case.numerics.eta * case.numerics.dx,
         }
     }

@@ -212,7 +212,8 @@ pub(crate) fn mean_pressure(
     }
 }
 
-fn sigma(case: &Case) -> f64 {
+/// σ of the case's surface-tension model, N/m (0 without one).
+pub(crate) fn sigma(case: &Case) -> f64 {
     case.physics
         .surface_tension
         .as_ref()
