@@ -134,7 +134,6 @@ mod tests {
 
     fn result(values: &[(f64, bool)]) -> CaseResult {
         let mut r = crate::runner::error_result("c", crate::cases::Profile::Quick, String::new());
-        r.status = Status::Pass;
         r.checks = values
             .iter()
             .enumerate()

@@ -570,11 +570,13 @@ fn largest_first(names: &[String], c: &Common) -> Vec<String> {
         let sim = solver::scheme::Simulation::new(&case).ok()?;
         Some(sim.n_fluid() as f64 * case.time.end / sim.limits().dt)
     };
-    let all_done = names.iter().all(|n| done(n).is_some());
+    let done: Vec<Option<f64>> = names.iter().map(|n| done(n)).collect();
+    let all_done = done.iter().all(Option::is_some);
     let mut costed: Vec<(f64, &String)> = names
         .iter()
-        .map(|n| {
-            let work = if all_done { done(n) } else { estimate(n) };
+        .zip(&done)
+        .map(|(n, d)| {
+            let work = if all_done { *d } else { estimate(n) };
             (work.unwrap_or(0.0), n)
         })
         .collect();
