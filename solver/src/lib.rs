@@ -11,7 +11,7 @@
 //! * [`eos`]: the per-phase EOS of Eq. 8;
 //! * [`scheme`]: the [`scheme::Simulation`], its step and the stages of the scheme (Eqs.
 //!   4-6): search, pressure, strain rate, forces;
-//! * [`boundary`]: walls (Adami et al. 2012);
+//! * [`boundary`]: walls (Adami et al. 2012); [`periodic`]: periodic sides;
 //! * [`integrate`]: the Verlet and symplectic integrators;
 //! * [`surface`]: surface-tension models, the paper's `zhang2022` (Eqs. 7, 11-16);
 //! * [`timestep`]: the time-step limits; [`health`]: the checks that stop a run that blew up.
@@ -63,6 +63,7 @@ pub mod integrate;
 pub mod kernel;
 pub mod neighbours;
 pub mod particles;
+pub mod periodic;
 pub mod phases;
 pub mod scatter;
 pub mod scheme;

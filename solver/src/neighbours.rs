@@ -15,6 +15,7 @@
 //! [`brute_force`] is the test oracle and the bench baseline.
 
 use crate::particles::{Fluid, WallParticles, V2};
+use crate::periodic::Periodic;
 use rayon::prelude::*;
 use std::ops::Range;
 
@@ -26,9 +27,13 @@ pub const CHUNK: usize = 256;
 pub struct CellGrid {
     lo: V2,
     cell: f64,
-    inv_cell: f64,
+    /// 1/(cell width) along x and y: equal, but along a periodic axis, whose cells tile
+    /// its length exactly.
+    inv_cell: [f64; 2],
     nx: usize,
     ny: usize,
+    /// Whether x and y wrap round (see [`crate::periodic`]).
+    periodic: [bool; 2],
     /// `start[c]..start[c+1]` are the sorted indices of the particles in cell c.
     start: Vec<u32>,
     counts: Vec<u32>,
@@ -44,6 +49,13 @@ impl CellGrid {
 
     /// Changes the geometry; returns whether anything changed.
     pub fn reshape(&mut self, lo: V2, hi: V2, cell: f64) -> bool {
+        self.reshape_periodic(lo, hi, cell, [false, false])
+    }
+
+    /// As [`CellGrid::reshape`], with the axes that wrap round: along a periodic axis the
+    /// box must be the periodic length itself, and its cells (at least `cell` wide) tile it
+    /// exactly, so that the cells beyond either end are those at the other.
+    pub fn reshape_periodic(&mut self, lo: V2, hi: V2, cell: f64, periodic: [bool; 2]) -> bool {
         assert!(
             cell > 0.0 && cell.is_finite(),
             "cell size must be positive, got {cell}"
@@ -56,13 +68,35 @@ impl CellGrid {
         let c = cell_x.max(cell_y).max(cell);
         let nx = (((hi.x - lo.x) / c).ceil() as usize).max(1);
         let ny = (((hi.y - lo.y) / c).ceil() as usize).max(1);
-        let changed = self.nx != nx || self.ny != ny || self.cell != c || self.lo != lo;
+        let mut n = [nx, ny];
+        let mut inv = [1.0 / c; 2];
+        for k in 0..2 {
+            if periodic[k] {
+                let len = if k == 0 { hi.x - lo.x } else { hi.y - lo.y };
+                n[k] = ((len / cell).floor() as usize).max(1);
+                inv[k] = n[k] as f64 / len;
+            }
+        }
+        let [nx, ny] = n;
+        let changed = self.nx != nx
+            || self.ny != ny
+            || self.cell != c
+            || self.lo != lo
+            || self.periodic != periodic
+            || self.inv_cell != inv;
         self.lo = lo;
         self.cell = c;
-        self.inv_cell = 1.0 / c;
+        self.inv_cell = inv;
         self.nx = nx;
         self.ny = ny;
+        self.periodic = periodic;
         changed
+    }
+
+    /// Whether some axis wraps round.
+    #[inline(always)]
+    pub fn is_periodic(&self) -> bool {
+        self.periodic[0] || self.periodic[1]
     }
 
     /// Cell side, m.
@@ -78,8 +112,8 @@ impl CellGrid {
     /// Cell coordinates of a point; points outside the box are clamped to the border cells.
     #[inline(always)]
     pub fn coords(&self, p: V2) -> (usize, usize) {
-        let fx = ((p.x - self.lo.x) * self.inv_cell).floor();
-        let fy = ((p.y - self.lo.y) * self.inv_cell).floor();
+        let fx = ((p.x - self.lo.x) * self.inv_cell[0]).floor();
+        let fy = ((p.y - self.lo.y) * self.inv_cell[1]).floor();
         let cx = if fx.is_nan() {
             0.0
         } else {
@@ -164,20 +198,99 @@ impl CellGrid {
     /// 3x3 block, less one), or 0 for an empty block.
     #[inline(always)]
     pub fn last_candidate(&self, p: V2) -> usize {
+        if self.is_periodic() {
+            let (r, k) = self.periodic_ranges(p);
+            return r[..k]
+                .iter()
+                .map(|r| r.1)
+                .max()
+                .unwrap_or(0)
+                .saturating_sub(1);
+        }
         let [_, own, above] = self.candidate_ranges(p);
         above.1.max(own.1).saturating_sub(1)
+    }
+
+    /// The ranges of sorted indices in the 3x3 cells around `p` on a grid with periodic
+    /// axes, the cells beyond an end of a periodic axis taken from its other end: at most
+    /// nine ranges, disjoint, in increasing order (cells that are contiguous in the sort
+    /// merged), and how many there are. A cell is listed once even when the axis has fewer
+    /// than three cells.
+    pub fn periodic_ranges(&self, p: V2) -> ([(usize, usize); 9], usize) {
+        let (cx, cy) = self.coords(p);
+        let cols = around(cx, self.nx, self.periodic[0]);
+        let rows = around(cy, self.ny, self.periodic[1]);
+        let mut out = [(0usize, 0usize); 9];
+        let mut k = 0;
+        for &r in rows.0[..rows.1].iter() {
+            for &c in cols.0[..cols.1].iter() {
+                let cell = r * self.nx + c;
+                let (a, b) = (self.start[cell] as usize, self.start[cell + 1] as usize);
+                if a < b {
+                    out[k] = (a, b);
+                    k += 1;
+                }
+            }
+        }
+        out[..k].sort_unstable();
+        // Merge ranges that touch (neighbouring cells of one row).
+        let mut m = 0;
+        for l in 0..k {
+            if m > 0 && out[m - 1].1 == out[l].0 {
+                out[m - 1].1 = out[l].1;
+            } else {
+                out[m] = out[l];
+                m += 1;
+            }
+        }
+        (out, m)
     }
 
     /// Calls `f` with the ranges of sorted indices in the 3x3 cells around `p` (one range
     /// per row of cells, in increasing order).
     #[inline(always)]
     pub fn for_each_candidate_range(&self, p: V2, mut f: impl FnMut(Range<usize>)) {
+        if self.is_periodic() {
+            let (r, k) = self.periodic_ranges(p);
+            for &(a, b) in &r[..k] {
+                f(a..b);
+            }
+            return;
+        }
         for (a, b) in self.candidate_ranges(p) {
             if a < b {
                 f(a..b);
             }
         }
     }
+}
+
+/// The cells c − 1, c, c + 1 of an axis of n cells, wrapped round when `periodic`, else
+/// cut at the ends; each once, in increasing order, and how many.
+fn around(c: usize, n: usize, periodic: bool) -> ([usize; 3], usize) {
+    let mut out = [0usize; 3];
+    let mut k = 0;
+    let mut push = |x: usize| {
+        if !out[..k].contains(&x) {
+            out[k] = x;
+            k += 1;
+        }
+    };
+    if periodic {
+        push((c + n - 1) % n);
+        push(c);
+        push((c + 1) % n);
+    } else {
+        if c > 0 {
+            push(c - 1);
+        }
+        push(c);
+        if c + 1 < n {
+            push(c + 1);
+        }
+    }
+    out[..k].sort_unstable();
+    (out, k)
 }
 
 /// What a stage that looks at each fluid particle's neighbourhood reads (the surface model
@@ -238,6 +351,9 @@ pub struct ChunkedLists {
     chunk: usize,
     later_only: bool,
     chunks: Vec<Csr>,
+    /// The periodic axes the lists were built with: a pair's separation is
+    /// `periodic.image(x_i − x_j)`.
+    periodic: Periodic,
 }
 
 impl Default for ChunkedLists {
@@ -247,6 +363,7 @@ impl Default for ChunkedLists {
             chunk: CHUNK,
             later_only: false,
             chunks: Vec::new(),
+            periodic: Periodic::none(),
         }
     }
 }
@@ -284,6 +401,18 @@ impl ChunkedLists {
             c.clear();
         }
         chunks
+    }
+
+    /// The periodic axes the lists were built with ([`crate::periodic`]): every stage takes
+    /// the separation of a listed pair as `periodic().image(x_i − x_j)`.
+    #[inline(always)]
+    pub fn periodic(&self) -> Periodic {
+        self.periodic
+    }
+
+    /// Sets the periodic axes of the lists (the search does, as it builds them).
+    pub fn set_periodic(&mut self, periodic: Periodic) {
+        self.periodic = periodic;
     }
 
     /// Whether each list holds only the neighbours j > i (see the type's doc).
@@ -341,6 +470,19 @@ impl ChunkedLists {
 ///
 /// `pos` and `h` must be in the order the grid was sorted to (i.e. already permuted).
 pub fn grid_neighbours(grid: &CellGrid, pos: &[V2], h: &[f64], lists: &mut ChunkedLists) {
+    grid_neighbours_periodic(grid, Periodic::none(), pos, h, lists);
+}
+
+/// As [`grid_neighbours`] on a grid with periodic axes (built by
+/// [`CellGrid::reshape_periodic`] with the same axes), pairs taken by their minimum image.
+pub fn grid_neighbours_periodic(
+    grid: &CellGrid,
+    periodic: Periodic,
+    pos: &[V2],
+    h: &[f64],
+    lists: &mut ChunkedLists,
+) {
+    lists.set_periodic(periodic);
     lists.build(pos.len(), |i, out| {
         let (xi, hi) = (pos[i], h[i]);
         grid.for_each_candidate_range(xi, |range| {
@@ -349,7 +491,7 @@ pub fn grid_neighbours(grid: &CellGrid, pos: &[V2], h: &[f64], lists: &mut Chunk
                     continue;
                 }
                 let s = hi + h[j]; // 2 h_ij
-                if (xi - pos[j]).norm_squared() <= s * s {
+                if periodic.image(xi - pos[j]).norm_squared() <= s * s {
                     out.push(j as u32);
                 }
             }
@@ -359,13 +501,18 @@ pub fn grid_neighbours(grid: &CellGrid, pos: &[V2], h: &[f64], lists: &mut Chunk
 
 /// Brute-force neighbour lists, O(N²): the oracle for tests and the baseline for benches.
 pub fn brute_force(pos: &[V2], h: &[f64]) -> Vec<Vec<u32>> {
+    brute_force_periodic(Periodic::none(), pos, h)
+}
+
+/// As [`brute_force`], pairs taken by their minimum image under `periodic`.
+pub fn brute_force_periodic(periodic: Periodic, pos: &[V2], h: &[f64]) -> Vec<Vec<u32>> {
     (0..pos.len())
         .into_par_iter()
         .map(|i| {
             (0..pos.len())
                 .filter(|&j| {
                     let s = h[i] + h[j];
-                    j != i && (pos[i] - pos[j]).norm_squared() <= s * s
+                    j != i && periodic.image(pos[i] - pos[j]).norm_squared() <= s * s
                 })
                 .map(|j| j as u32)
                 .collect()
@@ -398,8 +545,49 @@ mod tests {
         Ok(())
     }
 
+    /// Points in the box [0, 1] x [0, 2] with the given periodic axes: grid lists (in
+    /// increasing order) equal the brute-force minimum-image lists.
+    fn check_periodic(points: &[(f64, f64, f64)], axes: [bool; 2]) -> Result<(), TestCaseError> {
+        let (lo, hi) = (V2::new(0.0, 0.0), V2::new(1.0, 2.0));
+        let per = Periodic::new([0.0, 0.0], [1.0, 2.0], axes);
+        let pos0: Vec<V2> = points.iter().map(|&(x, y, _)| V2::new(x, y)).collect();
+        let h0: Vec<f64> = points.iter().map(|&(_, _, h)| h).collect();
+        let hmax = h0.iter().cloned().fold(0.0, f64::max);
+        let mut grid = CellGrid::default();
+        grid.reshape_periodic(lo, hi, 2.0 * hmax, axes);
+        let (mut keys, mut perm) = (Vec::new(), Vec::new());
+        grid.sort(&pos0, &mut keys, &mut perm);
+        let pos: Vec<V2> = perm.iter().map(|&k| pos0[k as usize]).collect();
+        let h: Vec<f64> = perm.iter().map(|&k| h0[k as usize]).collect();
+        let mut lists = ChunkedLists::default();
+        grid_neighbours_periodic(&grid, per, &pos, &h, &mut lists);
+        let oracle = brute_force_periodic(per, &pos0, &h0);
+        for (k, &orig) in perm.iter().enumerate() {
+            let sorted = lists.get(k);
+            prop_assert!(
+                sorted.windows(2).all(|w| w[0] < w[1]),
+                "list of {} not increasing",
+                orig
+            );
+            prop_assert!(grid.last_candidate(pos[k]) >= sorted.last().map_or(0, |&j| j as usize));
+            let mut got: Vec<u32> = sorted.iter().map(|&j| perm[j as usize]).collect();
+            got.sort_unstable();
+            prop_assert_eq!(&got, &oracle[orig as usize], "particle {}", orig);
+        }
+        Ok(())
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        fn periodic_grid_equals_brute_force_minimum_image(
+            pts in prop::collection::vec((0.0f64..1.0, 0.0f64..2.0, 0.01f64..0.12), 1..300),
+            ax in 0usize..3,
+        ) {
+            let axes = [[true, false], [false, true], [true, true]][ax];
+            check_periodic(&pts, axes)?;
+        }
+
         #[test]
         fn grid_equals_brute_force_random(
             pts in prop::collection::vec((0.0f64..1.0, 0.0f64..2.0, 0.01f64..0.08), 1..400)

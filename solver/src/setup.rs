@@ -3,7 +3,8 @@
 //! The lattice is global: x = domain.min + (i + ½) Δx, so a block and a block cut out of
 //! another tile the plane without gaps or doubled points. A lattice point claimed by two
 //! blocks is an error (overlapping blocks). Wall particles sit on the same lattice continued
-//! outside the domain box, `layers` deep on every side that has a wall (corners included).
+//! outside the domain box, `layers` deep on every side that has a wall (corners included),
+//! each with the velocity of its side (`walls.velocity`).
 
 use crate::case::{Case, Side};
 use crate::eos::Tait;
@@ -101,7 +102,7 @@ pub fn build(case: &Case, file: &str) -> Result<(Fluid, WallParticles), CaseErro
                 fluid.acc.push(V2::zeros());
                 fluid.drho.push(0.0);
                 fluid.strain.push([0.0; 3]);
-                fluid.vel_prev.push(V2::from(b.velocity));
+                fluid.vel_prev.push(vel);
                 fluid.rho_prev.push(rho);
                 count += 1;
             }
@@ -116,6 +117,18 @@ pub fn build(case: &Case, file: &str) -> Result<(Fluid, WallParticles), CaseErro
     }
     let walls = build_walls(case);
     Ok((fluid, walls))
+}
+
+/// The prescribed velocity of a wall particle beyond `sides`: that of the sides when they
+/// all have the same (`walls.velocity`), else at rest.
+fn wall_velocity(case: &Case, sides: &[Side]) -> V2 {
+    let of = |s: &Side| case.walls.velocity.get(s).copied().unwrap_or([0.0; 2]);
+    let first = of(&sides[0]);
+    if sides.iter().all(|s| of(s) == first) {
+        V2::from(first)
+    } else {
+        V2::zeros()
+    }
 }
 
 fn claims(case: &Case, bi: usize, x: f64, y: f64) -> bool {
@@ -179,7 +192,7 @@ fn build_walls(case: &Case) -> WallParticles {
             }
             w.pos.push(V2::new(x, y));
             w.volume.push(dx * dx);
-            w.vel.push(V2::zeros());
+            w.vel.push(wall_velocity(case, &sides));
             w.no_slip.push(sides.iter().all(|&s| no_slip_side(s)));
             w.p.push(0.0);
             w.ghost_vel.push(V2::zeros());

@@ -207,10 +207,11 @@ fn first_pass<K: Kernel>(p: &Params, inp: &Inputs, dx: f64, i: usize) -> Sums {
     let mut div = 0.0;
     let mut other = false;
     let (mut nearest, mut nearest_r2) = (V2::zeros(), f64::INFINITY);
+    let per = inp.fluid_lists.periodic();
     let (js, fws) = inp.fluid_lists.get_with(i);
     for (&j, &fw) in js.iter().zip(fws) {
         let j = j as usize;
-        let rij = xi - pos[j];
+        let rij = per.image(xi - pos[j]);
         let r2 = rij.norm_squared();
         let g = rij * fw;
         let vj = inp.volume[j];
@@ -230,7 +231,7 @@ fn first_pass<K: Kernel>(p: &Params, inp: &Inputs, dx: f64, i: usize) -> Sums {
     let walls = inp.walls;
     for &w in inp.fluid_wall.get(i) {
         let w = w as usize;
-        let riw = xi - walls.pos[w];
+        let riw = per.image(xi - walls.pos[w]);
         let r2 = riw.norm_squared();
         let r = r2.sqrt();
         let fw = K::grad_factor_at(r, &si);

@@ -216,6 +216,41 @@ const EDITS: &[(&str, &str, &str)] = &[
         "[time]",
         "[initial.hydrostatic]\nphase = \"oil\"\nsurface = 1.0\n[time]",
     ),
+    (
+        "periodic sides that do not pair",
+        "walls = { sides = [\"left\", \"right\", \"bottom\", \"top\"] }",
+        "walls = { sides = [\"bottom\", \"top\"] }\nboundaries = { periodic = [[\"left\", \"top\"]] }",
+    ),
+    (
+        "periodic side that is also a wall",
+        "walls = { sides = [\"left\", \"right\", \"bottom\", \"top\"] }",
+        "walls = { sides = [\"left\", \"right\", \"bottom\", \"top\"] }\nboundaries = { periodic = [[\"left\", \"right\"]] }",
+    ),
+    (
+        "periodic length not a whole number of spacings",
+        "max = [1.0, 1.0] }\nwalls = { sides = [\"left\", \"right\", \"bottom\", \"top\"] }",
+        "max = [1.01, 1.0] }\nwalls = { sides = [\"bottom\", \"top\"] }\nboundaries = { periodic = [[\"left\", \"right\"]] }",
+    ),
+    (
+        "periodic length under three supports",
+        "max = [1.0, 1.0] }\nwalls = { sides = [\"left\", \"right\", \"bottom\", \"top\"] }",
+        "max = [0.3, 1.0] }\nwalls = { sides = [\"bottom\", \"top\"] }\nboundaries = { periodic = [[\"left\", \"right\"]] }",
+    ),
+    (
+        "unknown periodic side",
+        "walls = { sides = [\"left\", \"right\", \"bottom\", \"top\"] }",
+        "walls = { sides = [\"bottom\", \"top\"] }\nboundaries = { periodic = [[\"west\", \"east\"]] }",
+    ),
+    (
+        "wall velocity on a side without a wall",
+        "walls = { sides = [\"left\", \"right\", \"bottom\", \"top\"] }",
+        "walls = { sides = [\"left\", \"right\", \"bottom\"], velocity = { top = [1.0, 0.0] } }",
+    ),
+    (
+        "wall velocity normal to the wall",
+        "walls = { sides = [\"left\", \"right\", \"bottom\", \"top\"] }",
+        "walls = { sides = [\"left\", \"right\", \"bottom\", \"top\"], velocity = { top = [1.0, 0.5] } }",
+    ),
 ];
 
 fn error_for(text: &str) -> String {

@@ -122,3 +122,53 @@ step = {{ mode = "adaptive" }}
     println!("largest speed after {} steps: {vmax:.2e} m/s", sim.step);
     assert!(vmax < 1e-6, "largest speed {vmax} m/s");
 }
+
+#[test]
+fn a_moving_wall_carries_its_velocity_and_drags_the_fluid() {
+    // A lid-driven box: the top wall slides at 1 m/s; its corner particles (beyond the top
+    // and a side at rest) stay at rest, every other top-wall particle moves.
+    let mut case = jet("no_slip", "verlet", 0.0, false);
+    case.walls
+        .velocity
+        .insert(solver::case::Side::Top, [1.0, 0.0]);
+    case.blocks[0].shape = solver::case::Shape::Rectangle {
+        min: [0.0, 0.0],
+        max: [0.4, 0.3],
+    };
+    case.time.end = 0.02;
+    let mut sim = Simulation::new(&case).unwrap();
+    let w = &sim.walls;
+    let (mut moving, mut corner_moving) = (0, 0);
+    for k in 0..w.len() {
+        let p = w.pos[k];
+        let beyond_top = p.y > 0.3;
+        let beyond_side = p.x < 0.0 || p.x > 0.4;
+        if beyond_top && !beyond_side {
+            assert_eq!(
+                w.vel[k].as_slice(),
+                &[1.0, 0.0],
+                "top wall particle at {p:?}"
+            );
+            moving += 1;
+        } else {
+            corner_moving += (w.vel[k].norm() != 0.0) as usize;
+        }
+    }
+    assert!(moving > 0);
+    assert_eq!(corner_moving, 0, "wall particles at rest elsewhere");
+    sim.run_until(case.time.end).unwrap();
+    // The layer under the lid moves with it.
+    let f = &sim.fluid;
+    let (mut top_u, mut n) = (0.0, 0);
+    for i in 0..f.len() {
+        if f.pos[i].y > 0.3 - 0.005 && (0.05..0.35).contains(&f.pos[i].x) {
+            top_u += f.vel[i].x;
+            n += 1;
+        }
+    }
+    let top_u = top_u / n as f64;
+    assert!(
+        top_u > 0.2 && top_u < 1.0,
+        "mean u under the lid {top_u} m/s"
+    );
+}

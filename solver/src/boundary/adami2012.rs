@@ -15,6 +15,7 @@ use crate::case::PressureForm;
 use crate::kernel::Kernel;
 use crate::neighbours::ChunkedLists;
 use crate::particles::{Fluid, Sym2, WallParticles, V2};
+use crate::periodic::Periodic;
 use crate::phases::PhaseConsts;
 use rayon::prelude::*;
 
@@ -32,6 +33,7 @@ pub fn extrapolate<K: Kernel>(
         return;
     }
     let f = fluid;
+    let per = wall_fluid.periodic();
     let nw = walls.len();
     let WallParticles {
         pos,
@@ -51,7 +53,7 @@ pub fn extrapolate<K: Kernel>(
             let mut sv = V2::zeros();
             for &j in wall_fluid.get(w) {
                 let j = j as usize;
-                let r_wf = xw - f.pos[j];
+                let r_wf = per.image(xw - f.pos[j]);
                 let wk = K::w(r_wf.norm(), f.h[j]);
                 sw += wk;
                 sp += f.p[j] * wk;
@@ -82,10 +84,13 @@ pub fn extrapolate<K: Kernel>(
 
 /// Adds the no-slip walls' part of the Eq. 5 strain rate of a fluid particle at `xi` with
 /// velocity `vi` and smoothing length `hi` to `e` ([xx, xy, yy], 1/s), from the ghost
-/// velocities; with the kernel gradient correction `l` (L_i) on ∇W.
+/// velocities; with the kernel gradient correction `l` (L_i) on ∇W; separations by their
+/// minimum image under `periodic`.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub fn add_strain_rate<K: Kernel>(
     walls: &WallParticles,
+    periodic: Periodic,
     near: &[u32],
     xi: V2,
     vi: V2,
@@ -102,7 +107,7 @@ pub fn add_strain_rate<K: Kernel>(
         if !walls.no_slip[w] {
             continue;
         }
-        let rij = xi - walls.pos[w];
+        let rij = periodic.image(xi - walls.pos[w]);
         let mut gw = rij * K::grad_factor_at(rij.norm(), &si);
         if let Some(l) = l {
             gw = crate::scheme::kernel_correction::apply(l, gw);
@@ -142,6 +147,8 @@ pub struct Particle {
     pub vol2: f64,
     /// The kernel gradient correction L_i, if on.
     pub correction: Option<Sym2>,
+    /// The periodic axes (separations by their minimum image).
+    pub periodic: Periodic,
 }
 
 /// Adds the walls' terms to a fluid particle's acceleration `a` and to its Σ V_j v_ij·∇W_ij
@@ -165,7 +172,7 @@ pub fn add_forces<K: Kernel>(
     let sci = K::scale(hi);
     for &w in near {
         let w = w as usize;
-        let riw = xi - walls.pos[w];
+        let riw = me.periodic.image(xi - walls.pos[w]);
         let r2 = riw.norm_squared();
         let fw = K::grad_factor_at(r2.sqrt(), &sci);
         let mut gw = riw * fw;

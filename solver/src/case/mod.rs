@@ -97,6 +97,15 @@ impl Case {
         toml::to_string_pretty(self).expect("a Case always serialises")
     }
 
+    /// Whether x and y are periodic (`boundaries.periodic`).
+    pub fn periodic_axes(&self) -> [bool; 2] {
+        let mut axes = [false; 2];
+        for pair in &self.boundaries.periodic {
+            axes[pair[0].axis()] = true;
+        }
+        axes
+    }
+
     /// Index of the phase named `name`.
     pub fn phase_index(&self, name: &str) -> Option<usize> {
         self.phases.iter().position(|p| p.name == name)

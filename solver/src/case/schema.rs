@@ -20,6 +20,9 @@ pub struct Case {
     /// Solid walls on the sides of the domain box.
     #[serde(default)]
     pub walls: Walls,
+    /// Sides of the domain box that are not walls: periodic pairs.
+    #[serde(default, skip_serializing_if = "Boundaries::is_empty")]
+    pub boundaries: Boundaries,
     /// Fluid phases (at least one).
     pub phases: Vec<Phase>,
     /// Blocks of particles on the global lattice.
@@ -50,7 +53,7 @@ pub struct Domain {
 }
 
 /// A side of the domain box.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Side {
     /// x = domain.min\[0\].
@@ -72,6 +75,46 @@ impl Default for Walls {
             layers: None,
             clamp_negative_pressure: true,
             guard: false,
+            velocity: std::collections::BTreeMap::new(),
+        }
+    }
+}
+
+/// Boundaries of the domain box other than walls.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Boundaries {
+    /// Pairs of opposite sides that are periodic (`[["left", "right"]]`, `[["bottom",
+    /// "top"]]` or both; see `crate::periodic`): the box's length along the pair must be a
+    /// whole number of Δx and hold at least three kernel supports 2ηΔx, and neither side
+    /// may carry a wall.
+    #[serde(default)]
+    pub periodic: Vec<[Side; 2]>,
+}
+
+impl Boundaries {
+    /// Whether nothing is set.
+    pub fn is_empty(&self) -> bool {
+        self.periodic.is_empty()
+    }
+}
+
+impl Side {
+    /// The side across the box.
+    pub fn opposite(self) -> Side {
+        match self {
+            Side::Left => Side::Right,
+            Side::Right => Side::Left,
+            Side::Bottom => Side::Top,
+            Side::Top => Side::Bottom,
+        }
+    }
+
+    /// The axis normal to the side (0 = x, 1 = y).
+    pub fn axis(self) -> usize {
+        match self {
+            Side::Left | Side::Right => 0,
+            Side::Bottom | Side::Top => 1,
         }
     }
 }
@@ -115,6 +158,14 @@ pub struct Walls {
     /// 10-30 times as many steps to diverge).
     #[serde(default)]
     pub guard: bool,
+    /// Velocity of the wall on a side, [u, v] in m/s (`velocity = { top = [1.0, 0.0] }`);
+    /// sides not listed are at rest. The wall particles keep their places and carry the
+    /// velocity into the no-slip condition, the continuity term and Π_ij, which models a
+    /// wall sliding along itself (Couette flow): the velocity must be tangential to the
+    /// side. A corner particle moves only if every walled side it lies beyond has the same
+    /// velocity.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub velocity: std::collections::BTreeMap<Side, [f64; 2]>,
 }
 
 fn default_true() -> bool {

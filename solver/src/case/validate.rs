@@ -8,6 +8,15 @@ use crate::surface::SurfaceTension;
 
 type Checked = Result<(), CaseError>;
 
+fn side_name(s: super::Side) -> &'static str {
+    match s {
+        super::Side::Left => "left",
+        super::Side::Right => "right",
+        super::Side::Bottom => "bottom",
+        super::Side::Top => "top",
+    }
+}
+
 impl Case {
     /// Semantic checks; every error names the key.
     pub fn validate(&self, file: &str) -> Checked {
@@ -15,6 +24,7 @@ impl Case {
         self.check_domain(file)?;
         self.check_numerics(file)?;
         self.check_walls(file)?;
+        self.check_periodic(file)?;
         self.check_phases(file)?;
         self.check_blocks(file)?;
         self.check_particle_count(file)?;
@@ -94,6 +104,85 @@ impl Case {
         if let Some(l) = self.walls.layers {
             if l == 0 || l > 16 {
                 return bad(file, "walls.layers", format!("must lie in 1..=16, got {l}"));
+            }
+        }
+        for (side, v) in &self.walls.velocity {
+            let key = format!("walls.velocity.{}", side_name(*side));
+            if !self.walls.sides.contains(side) {
+                return bad(file, &key, "is given for a side without a wall".into());
+            }
+            for (k, x) in v.iter().enumerate() {
+                finite(file, &format!("{key}[{k}]"), *x)?;
+            }
+            if v[side.axis()] != 0.0 {
+                return bad(
+                    file,
+                    &key,
+                    format!(
+                        "must be tangential to the wall (component [{}] = 0): wall particles keep their places, got {:?}",
+                        side.axis(),
+                        v
+                    ),
+                );
+            }
+        }
+        Ok(())
+    }
+
+    /// Periodic pairs: opposite sides, without walls, each axis once, and a length that is a
+    /// whole number of Δx holding three kernel supports.
+    fn check_periodic(&self, file: &str) -> Checked {
+        let mut seen = [false; 2];
+        for (i, pair) in self.boundaries.periodic.iter().enumerate() {
+            let key = format!("boundaries.periodic[{i}]");
+            let [a, b] = *pair;
+            if b != a.opposite() {
+                return bad(
+                    file,
+                    &key,
+                    format!(
+                        "[\"{}\", \"{}\"] do not pair: a periodic pair is [\"left\", \"right\"] or [\"bottom\", \"top\"]",
+                        side_name(a),
+                        side_name(b)
+                    ),
+                );
+            }
+            let k = a.axis();
+            if seen[k] {
+                return bad(file, &key, "repeats an axis already periodic".into());
+            }
+            seen[k] = true;
+            if let Some(s) = [a, b].into_iter().find(|s| self.walls.sides.contains(s)) {
+                return bad(
+                    file,
+                    &key,
+                    format!(
+                        "side \"{}\" is also in walls.sides: a side is a wall or periodic, not both",
+                        side_name(s)
+                    ),
+                );
+            }
+            let len = self.domain.max[k] - self.domain.min[k];
+            let cells = len / self.numerics.dx;
+            if (cells - cells.round()).abs() > 1e-6 * cells.max(1.0) {
+                return bad(
+                    file,
+                    &key,
+                    format!(
+                        "the domain's length {len} along the pair is not a whole number of Δx = {} ({cells:.4} spacings): the lattice would not close up",
+                        self.numerics.dx
+                    ),
+                );
+            }
+            let support = 2.0 * self.numerics.eta * self.numerics.dx;
+            if len < 3.0 * support {
+                return bad(
+                    file,
+                    &key,
+                    format!(
+                        "the domain's length {len} along the pair holds fewer than three kernel supports 2ηΔx = {support}"
+                    ),
+                );
             }
         }
         Ok(())

@@ -28,6 +28,7 @@ pub fn compute(fluid: &Fluid, volume: &[f64], lists: &ChunkedLists, out: &mut Ve
     let Fluid {
         pos, rho, phase, ..
     } = fluid;
+    let per = lists.periodic();
     out.clear();
     out.resize(fluid.len(), V2::zeros());
     out.par_iter_mut()
@@ -42,7 +43,7 @@ pub fn compute(fluid: &Fluid, volume: &[f64], lists: &ChunkedLists, out: &mut Ve
                 if phase[j] != phi {
                     continue;
                 }
-                let r = xi - pos[j];
+                let r = per.image(xi - pos[j]);
                 let gw = r * fw; // ∇_iW_ij
                 let v = volume[j];
                 g += (rho[j] - ri) * v * gw;

@@ -15,6 +15,7 @@ use crate::case::{PressureForm, Viscosity};
 use crate::kernel::Kernel;
 use crate::neighbours::ChunkedLists;
 use crate::particles::{Fluid, Sym2, WallParticles, V2};
+use crate::periodic::Periodic;
 use crate::scatter::{Acc4, BlockScatter};
 use rayon::prelude::*;
 
@@ -42,6 +43,8 @@ struct PairCols<'a> {
     correction: &'a [Sym2],
     /// The Morris term's pair viscosity is 4μ_iμ_j/(μ_i + μ_j) instead of μ_i + μ_j.
     harmonic: bool,
+    /// The periodic axes: pair separations by their minimum image.
+    periodic: Periodic,
 }
 
 /// What the force pass knows of particle i.
@@ -110,6 +113,7 @@ impl PairCols<'_> {
             m: me.m,
             vol2: me.vol2,
             correction: (!self.correction.is_empty()).then_some(me.l),
+            periodic: self.periodic,
         }
     }
 }
@@ -153,7 +157,11 @@ fn fluid_pairs<
     for (&j, &fw) in neighbours.iter().zip(grad_factors) {
         let j = j as usize;
         let (xj, vj_vel) = (c.pos[j], c.vel[j]);
-        let (rx, ry) = (me.x.x - xj.x, me.x.y - xj.y);
+        let (mut rx, mut ry) = (me.x.x - xj.x, me.x.y - xj.y);
+        if c.periodic.any() {
+            let r = c.periodic.image(V2::new(rx, ry));
+            (rx, ry) = (r.x, r.y);
+        }
         let r2 = rx.mul_add(rx, ry * ry);
         // Every h is the same: h_ij = h_i without reading h_j.
         let hij = if UNIFORM_H {
@@ -316,6 +324,7 @@ pub fn compute<K: Kernel>(
             &[]
         },
         harmonic: s.harmonic_viscosity,
+        periodic: inp.fluid_lists.periodic(),
     };
     fluid_pass(s, &cols, inp.fluid_lists, pair_sums);
     let sums = &*pair_sums;

@@ -57,6 +57,7 @@ pub fn compute<K: Kernel>(
         "the kernel gradient correction needs whole neighbour lists"
     );
     let Fluid { pos, h, .. } = fluid;
+    let per = lists.periodic();
     out.clear();
     out.resize(fluid.len(), [1.0, 0.0, 1.0]);
     out.par_iter_mut()
@@ -74,12 +75,12 @@ pub fn compute<K: Kernel>(
             let (js, fws) = lists.get_with(i);
             for (&j, &fw) in js.iter().zip(fws) {
                 let j = j as usize;
-                add(xi - pos[j], volume[j] * fw);
+                add(per.image(xi - pos[j]), volume[j] * fw);
             }
             let si = K::scale(h[i]);
             for &w in fluid_wall.get(i) {
                 let w = w as usize;
-                let r = xi - walls.pos[w];
+                let r = per.image(xi - walls.pos[w]);
                 add(r, walls.volume[w] * K::grad_factor_at(r.norm(), &si));
             }
             *l_out = blended(m, full_divergence);

@@ -279,8 +279,18 @@ impl Simulation {
         self.compute_derivatives();
     }
 
-    /// The wall guard after a position update.
+    /// After a position update: positions wrapped round the periodic axes, and the wall
+    /// guard.
     fn guard(&mut self) {
+        let per = self.settings.periodic;
+        if per.any() {
+            use rayon::prelude::*;
+            self.fluid
+                .pos
+                .par_iter_mut()
+                .with_min_len(4096)
+                .for_each(|x| *x = per.wrap(*x));
+        }
         let moved = crate::boundary::guard::apply(&self.settings.guard_faces, &mut self.fluid);
         self.guard_events += moved as u64;
     }

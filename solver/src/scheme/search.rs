@@ -53,7 +53,8 @@ pub fn sort(s: &Settings, nb: &mut Neighbours, fluid: &mut Fluid, scratch: &mut 
         .max(1e-300);
     let cell = 2.0 * hmax;
     nb.cell = cell;
-    nb.grid.reshape(s.grid_lo, s.grid_hi, cell);
+    nb.grid
+        .reshape_periodic(s.grid_lo, s.grid_hi, cell, s.periodic_axes());
     nb.grid.sort(&fluid.pos, &mut nb.keys, &mut nb.perm);
     fluid.permute(&nb.perm, scratch);
 }
@@ -89,6 +90,8 @@ pub fn fluid_lists<K: Kernel>(
     let with_strain = s.with_strain_rate();
     let (h_uniform, later_only) = (s.h_uniform, s.later_only);
     let grid = &nb.grid;
+    let per = s.periodic;
+    nb.fluid.set_periodic(per);
     let Fluid { pos, vel, h, .. } = fluid;
     let n = pos.len();
     let last = |i: usize| grid.last_candidate(pos[i]).max(i);
@@ -102,11 +105,10 @@ pub fn fluid_lists<K: Kernel>(
         let s2 = 4.0 * hi * hi;
         // Σ_j V_j (v_j − v_i) ⊗ ∇W_ij as [xx, xy, yx, yy]; Eq. 5 is formed from it later.
         let (mut axx, mut axy, mut ayx, mut ayy) = (0.0, 0.0, 0.0, 0.0);
-        let [below, own, above] = grid.candidate_ranges(xi);
         macro_rules! scan {
             ($range:expr, $later:literal) => {
                 for j in $range {
-                    let rij = xi - pos[j];
+                    let rij = per.image(xi - pos[j]);
                     let r2 = rij.x.mul_add(rij.x, rij.y * rij.y);
                     let inside = if uniform {
                         r2 <= s2
@@ -141,12 +143,24 @@ pub fn fluid_lists<K: Kernel>(
                 }
             };
         }
-        if !later_only {
-            scan!(below.0..below.1, false);
-            scan!(own.0..i, false);
+        if per.any() {
+            // Up to nine ranges in increasing order, wrapped round the periodic axes.
+            let (ranges, k) = grid.periodic_ranges(xi);
+            for &(a, b) in &ranges[..k] {
+                if !later_only {
+                    scan!(a..b.min(i), false);
+                }
+                scan!(a.max(i + 1)..b, true);
+            }
+        } else {
+            let [below, own, above] = grid.candidate_ranges(xi);
+            if !later_only {
+                scan!(below.0..below.1, false);
+                scan!(own.0..i, false);
+            }
+            scan!(i + 1..own.1, true);
+            scan!(above.0..above.1, true);
         }
-        scan!(i + 1..own.1, true);
-        scan!(above.0..above.1, true);
         csr.end_particle();
         [axx, axy, ayx, ayy]
     });
@@ -154,11 +168,19 @@ pub fn fluid_lists<K: Kernel>(
 
 /// The fluid-wall and wall-fluid lists (|x_i − x_w| ≤ 2 h_i, with the fluid particle's h).
 pub fn wall_lists(s: &Settings, fluid: &Fluid, walls: &WallParticles, nb: &mut Neighbours) {
+    let per = s.periodic;
+    nb.fluid_wall.set_periodic(per);
+    nb.wall_fluid.set_periodic(per);
     if walls.is_empty() {
         nb.fluid_wall.build(fluid.len(), |_, _| {});
         return;
     }
-    if nb.wall_grid.reshape(s.grid_lo, s.grid_hi, nb.cell) || nb.wall_sorted.is_empty() {
+    let axes = s.periodic_axes();
+    if nb
+        .wall_grid
+        .reshape_periodic(s.grid_lo, s.grid_hi, nb.cell, axes)
+        || nb.wall_sorted.is_empty()
+    {
         nb.wall_grid
             .sort(&walls.pos, &mut nb.keys, &mut nb.wall_sorted);
     }
@@ -170,7 +192,7 @@ pub fn wall_lists(s: &Settings, fluid: &Fluid, walls: &WallParticles, nb: &mut N
         wall_grid.for_each_candidate_range(xi, |range| {
             for k in range {
                 let w = wsorted[k] as usize;
-                if (xi - wpos[w]).norm_squared() <= s * s {
+                if per.image(xi - wpos[w]).norm_squared() <= s * s {
                     out.push(w as u32);
                 }
             }
@@ -181,7 +203,7 @@ pub fn wall_lists(s: &Settings, fluid: &Fluid, walls: &WallParticles, nb: &mut N
         grid.for_each_candidate_range(xw, |range| {
             for j in range {
                 let s = 2.0 * fh[j];
-                if (xw - fpos[j]).norm_squared() <= s * s {
+                if per.image(xw - fpos[j]).norm_squared() <= s * s {
                     out.push(j as u32);
                 }
             }

@@ -73,6 +73,8 @@ pub struct Settings {
     pub grid_hi: V2,
     /// Position divergence of a full lattice for this kernel and η (free-surface detection).
     pub full_lattice_divergence: f64,
+    /// The periodic axes of the domain box.
+    pub periodic: crate::periodic::Periodic,
 }
 
 impl Settings {
@@ -95,6 +97,7 @@ impl Settings {
         let renormalised_diffusion = n.density_diffusion > 0.0
             && n.density_diffusion_form == DensityDiffusionForm::Antuono2010;
         let kernel_correction = n.kernel_correction == KernelCorrection::BonetLok1999;
+        let axes = case.periodic_axes();
         Settings {
             kernel: n.kernel,
             eta: n.eta,
@@ -130,13 +133,39 @@ impl Settings {
             } else {
                 crate::boundary::guard::Faces::default()
             },
-            health_box: [lo[0] - m, hi[0] + m, lo[1] - m, hi[1] + m],
-            grid_lo: V2::new(lo[0] - pad, lo[1] - pad),
-            grid_hi: V2::new(hi[0] + pad, hi[1] + pad),
+            health_box: [
+                if axes[0] {
+                    f64::NEG_INFINITY
+                } else {
+                    lo[0] - m
+                },
+                if axes[0] { f64::INFINITY } else { hi[0] + m },
+                if axes[1] {
+                    f64::NEG_INFINITY
+                } else {
+                    lo[1] - m
+                },
+                if axes[1] { f64::INFINITY } else { hi[1] + m },
+            ],
+            // Along a periodic axis the grid is the periodic length itself.
+            grid_lo: V2::new(
+                if axes[0] { lo[0] } else { lo[0] - pad },
+                if axes[1] { lo[1] } else { lo[1] - pad },
+            ),
+            grid_hi: V2::new(
+                if axes[0] { hi[0] } else { hi[0] + pad },
+                if axes[1] { hi[1] } else { hi[1] + pad },
+            ),
+            periodic: crate::periodic::Periodic::new(lo, hi, axes),
             full_lattice_divergence: crate::with_kernel!(n.kernel, K => {
                 zhang2022::full_lattice_divergence::<K>(n.dx, n.eta)
             }),
         }
+    }
+
+    /// Whether x and y are periodic.
+    pub fn periodic_axes(&self) -> [bool; 2] {
+        [self.periodic.on(0), self.periodic.on(1)]
     }
 
     /// Whether the strain rate of Eq. 5 is needed (the zhang2022 viscosity).

@@ -56,6 +56,7 @@ pub fn compute<K: Kernel>(
             ];
             adami2012::add_strain_rate::<K>(
                 walls,
+                fluid_wall.periodic(),
                 fluid_wall.get(i),
                 pos[i],
                 vel[i],

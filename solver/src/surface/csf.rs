@@ -116,7 +116,7 @@ pub fn compute<K: Kernel>(
                 if phase[j] == phi {
                     continue;
                 }
-                let rij = xi - pos[j];
+                let rij = nb.periodic().image(xi - pos[j]);
                 let hij = 0.5 * (h[i] + h[j]);
                 let gw = rij * K::grad_factor(rij.norm(), hij);
                 let vj = mass[j] / rho[j];
@@ -154,7 +154,7 @@ pub fn compute<K: Kernel>(
                 if flag[j] != Interface::Interface {
                     continue;
                 }
-                let rij = xi - pos[j];
+                let rij = nb.periodic().image(xi - pos[j]);
                 let r = rij.norm();
                 let hij = 0.5 * (h[i] + h[j]);
                 let fw = K::grad_factor(r, hij);

@@ -22,6 +22,7 @@ pub fn classify<K: Kernel>(
     } = inp.fluid;
     let (vol, walls) = (inp.volume, inp.walls);
     let div_full = inp.full_lattice_divergence;
+    let per = inp.fluid_lists.periodic();
     flags
         .par_iter_mut()
         .zip(lighter.par_iter_mut())
@@ -37,7 +38,7 @@ pub fn classify<K: Kernel>(
             let (js, fws) = inp.fluid_lists.get_with(i);
             for (&j, &fw) in js.iter().zip(fws) {
                 let j = j as usize;
-                let d = pos[j] - xi;
+                let d = per.image(pos[j] - xi);
                 let r2 = d.norm_squared();
                 if phase[j] != phi && r2 <= reach * reach {
                     other = true;
@@ -50,7 +51,7 @@ pub fn classify<K: Kernel>(
             let si = K::scale(hi);
             for &w in inp.fluid_wall.get(i) {
                 let w = w as usize;
-                let d = walls.pos[w] - xi;
+                let d = per.image(walls.pos[w] - xi);
                 let r2 = d.norm_squared();
                 let fw = K::grad_factor_at(r2.sqrt(), &si);
                 div -= walls.volume[w] * fw * r2;

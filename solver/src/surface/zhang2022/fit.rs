@@ -5,6 +5,7 @@
 use super::{weight, Inputs, Magnitude, NormalSign, Params, Scratch};
 use crate::neighbours::CellGrid;
 use crate::particles::{Fluid, V2};
+use crate::periodic::Periodic;
 use crate::surface::{Interface, SurfaceState};
 use rayon::prelude::*;
 
@@ -14,6 +15,7 @@ use rayon::prelude::*;
 pub fn sort_members(
     params: &Params,
     fluid: &Fluid,
+    periodic: Periodic,
     flags: &[Interface],
     scratch: &mut Scratch,
 ) -> bool {
@@ -42,9 +44,16 @@ pub fn sort_members(
         |(a, b), p| (a.inf(p), b.sup(p)),
     );
     let reach = params.fit_radius * hmax;
-    scratch
-        .grid
-        .reshape(lo - V2::repeat(reach), hi + V2::repeat(reach), reach);
+    let (mut lo, mut hi) = (lo - V2::repeat(reach), hi + V2::repeat(reach));
+    // Along a periodic axis the grid is the periodic length, and wraps round.
+    let axes = [periodic.on(0), periodic.on(1)];
+    for k in 0..2 {
+        if axes[k] {
+            lo[k] = periodic.lo()[k];
+            hi[k] = lo[k] + periodic.length(k);
+        }
+    }
+    scratch.grid.reshape_periodic(lo, hi, reach, axes);
     scratch
         .grid
         .sort(&scratch.member_pos, &mut scratch.keys, &mut scratch.perm);
@@ -71,6 +80,7 @@ pub fn fit(params: &Params, inp: &Inputs, scratch: &Scratch, state: &mut Surface
         fluid: inp.fluid,
         grid: &scratch.grid,
         sorted: &scratch.sorted,
+        periodic: inp.fluid_lists.periodic(),
     };
     state
         .kappa
@@ -100,6 +110,7 @@ pub fn fit(params: &Params, inp: &Inputs, scratch: &Scratch, state: &mut Surface
 struct Members<'a> {
     fluid: &'a Fluid,
     grid: &'a CellGrid,
+    periodic: Periodic,
     sorted: &'a [u32],
 }
 
@@ -113,7 +124,7 @@ impl Members<'_> {
             for k in range {
                 let j = self.sorted[k] as usize;
                 if j != i && phase[j] == phi {
-                    let d = pos[j] - xi;
+                    let d = self.periodic.image(pos[j] - xi);
                     if d.norm_squared() < rfit * rfit {
                         f(j, d);
                     }

@@ -238,7 +238,8 @@ pub fn compute<K: Kernel>(
     scratch.lighter.clear();
     scratch.lighter.resize(n, V2::zeros());
     classify::classify::<K>(params, inp, &mut state.flag, &mut scratch.lighter);
-    if !fit::sort_members(params, inp.fluid, &state.flag, scratch) {
+    let periodic = inp.fluid_lists.periodic();
+    if !fit::sort_members(params, inp.fluid, periodic, &state.flag, scratch) {
         return;
     }
     fit::fit(params, inp, scratch, state);
@@ -246,6 +247,7 @@ pub fn compute<K: Kernel>(
         smooth::smooth_curvature(
             params,
             inp.fluid,
+            periodic,
             &scratch.grid,
             &scratch.sorted,
             state,

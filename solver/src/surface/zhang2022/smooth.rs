@@ -5,6 +5,7 @@
 use super::{weight, weight_sq, Params, Scratch};
 use crate::neighbours::{CellGrid, ChunkedLists};
 use crate::particles::{Fluid, V2};
+use crate::periodic::Periodic;
 use crate::surface::{Interface, SurfaceState};
 use rayon::prelude::*;
 
@@ -13,6 +14,7 @@ use rayon::prelude::*;
 pub fn smooth_curvature(
     params: &Params,
     fluid: &Fluid,
+    periodic: Periodic,
     grid: &CellGrid,
     sorted: &[u32],
     state: &mut SurfaceState,
@@ -42,7 +44,7 @@ pub fn smooth_curvature(
                 for k in range {
                     let j = sorted[k] as usize;
                     if j != i && phase[j] == phase[i] && fitted(j) {
-                        let r = (pos[j] - pos[i]).norm();
+                        let r = periodic.image(pos[j] - pos[i]).norm();
                         if r < rfit {
                             let wj = weight(r / rfit);
                             s += wj * kappa[j];
@@ -78,6 +80,7 @@ pub fn spread(
     scratch: &mut Scratch,
 ) {
     let n = fluid.len();
+    let per = nb.periodic();
     let Fluid { pos, mass, h, .. } = fluid;
     // w_ij = (1 − r²/(2 h_ij)²)², h_ij = (h_i + h_j)/2.
     let inv_4h2 = |i: usize, j: usize| {
@@ -103,7 +106,8 @@ pub fn spread(
             let mut acc = vol[j];
             for &k in nb.get(j) {
                 let k = k as usize;
-                acc += vol[k] * weight_sq((pos[j] - pos[k]).norm_squared() * inv_4h2(j, k));
+                acc +=
+                    vol[k] * weight_sq(per.image(pos[j] - pos[k]).norm_squared() * inv_4h2(j, k));
             }
             *s = acc;
         });
@@ -123,7 +127,7 @@ pub fn spread(
             for &j in nb.get(i) {
                 let j = j as usize;
                 if force[j] != V2::zeros() {
-                    let w = weight_sq((pos[i] - pos[j]).norm_squared() * inv_4h2(i, j));
+                    let w = weight_sq(per.image(pos[i] - pos[j]).norm_squared() * inv_4h2(i, j));
                     f += force[j] * vi * w / norm[j];
                 }
             }
