@@ -42,6 +42,10 @@ pub fn build(case: &Case, file: &str) -> Result<(Fluid, WallParticles), CaseErro
             (parse(u), parse(v))
         });
         let eos = Tait::from_phase(&case.phases[ph]);
+        let pressure_field = b
+            .pressure_field
+            .as_ref()
+            .map(|t| crate::case::field::Field::parse(file, "", t).expect("validated"));
         let (blo, bhi) = b.shape.bounds();
         let i0 = (((blo[0] - lo[0]) / dx - 0.5).floor().max(0.0)) as i64;
         let i1 = ((bhi[0] - lo[0]) / dx - 0.5).ceil() as i64;
@@ -67,13 +71,26 @@ pub fn build(case: &Case, file: &str) -> Result<(Fluid, WallParticles), CaseErro
                         ),
                     ));
                 }
-                let rho = match &hydro {
-                    Some((col, surface)) => {
+                let rho = match (&hydro, &pressure_field) {
+                    (_, Some(pf)) => {
+                        let p = pf.at(x, y);
+                        let rho = eos.density(p);
+                        if !(p.is_finite() && rho.is_finite() && rho > 0.0) {
+                            return Err(CaseError::invalid(
+                                file,
+                                format!("blocks[{bi}].pressure_field"),
+                                format!("gives p = {p} Pa (ρ = {rho}) at the lattice point ({x:.6}, {y:.6})"),
+                            ));
+                        }
+                        rho
+                    }
+                    (Some(hy), None) => {
+                        let (col, surface) = hy;
                         let surface = b.hydrostatic_surface.unwrap_or(*surface);
                         let depth = (surface - V2::new(x, y).dot(&up)).max(0.0);
                         eos.density(col.hydrostatic_pressure(gmag, depth))
                     }
-                    None => eos.rho0,
+                    (None, None) => eos.rho0,
                 };
                 let h = case.numerics.eta * dx;
                 fluid.id.push(fluid.pos.len() as u32);

@@ -132,3 +132,82 @@ fn derive_studies(mut out: CaseResult, first: &CaseResult, inputs: &[CaseResult]
     out.extra = serde_json::json!({ "studies": studies });
     out
 }
+
+/// The convergence study of a verification case from its levels (coarse to fine): for each
+/// check every level has, its error (the value itself for a distance to a reference curve,
+/// judged `at_most` 0; else |value − reference|/|reference|; a one-sided bound is skipped),
+/// and the observed order of that error from the two finest levels, which must be at least
+/// 0.5 for the error to count as falling with resolution.
+pub fn derive_errors(name: &str, inputs: &[CaseResult]) -> CaseResult {
+    let mut out = combined(name, inputs);
+    if let Some(bad) = inputs
+        .iter()
+        .find(|r| r.status == Status::Diverged || r.status == Status::Error)
+    {
+        out.status = Status::Error;
+        out.error = Some(format!(
+            "input {} is {}: no convergence study",
+            bad.case,
+            format!("{:?}", bad.status).to_lowercase()
+        ));
+        return out;
+    }
+    let mut studies = Vec::new();
+    for c in &inputs[0].checks {
+        let error_valued =
+            c.reference == 0.0 && c.tolerance_kind == crate::results::ToleranceKind::AtMost;
+        let two_sided = matches!(
+            c.tolerance_kind,
+            crate::results::ToleranceKind::Abs | crate::results::ToleranceKind::Rel
+        );
+        if !(error_valued || two_sided && c.reference != 0.0) {
+            continue;
+        }
+        let found: Vec<(f64, f64, f64)> = inputs
+            .iter()
+            .filter_map(|r| {
+                let k = r.checks.iter().find(|k| k.id == c.id)?;
+                Some((r.dx, k.value, k.reference))
+            })
+            .collect();
+        if found.len() != inputs.len() {
+            continue;
+        }
+        let dx: Vec<f64> = found.iter().map(|f| f.0).collect();
+        let values: Vec<f64> = found.iter().map(|f| f.1).collect();
+        let refs: Vec<f64> = found.iter().map(|f| f.2).collect();
+        let errors: Vec<f64> = found
+            .iter()
+            .map(|&(_, v, r)| if error_valued { v } else { ((v - r) / r).abs() })
+            .collect();
+        let order = observed_order(&dx, &errors);
+        let shown: Vec<String> = errors.iter().map(|e| format!("{e:.3e}")).collect();
+        out.checks.push(Check::from(CheckSpec {
+            id: format!("order:{}", c.id),
+            metric: format!(
+                "observed order of the error of {} (errors {} at Δx = {:?} m)",
+                c.id,
+                shown.join(", "),
+                dx
+            ),
+            at: None,
+            value: order,
+            expect: Expect::at_least(0.5, 0.0),
+            unit: "-".into(),
+            source: format!("this study's three levels; the reference of each: {}", c.source),
+            basis: "the error must fall with resolution: below order 0.5 a halving of Δx gains less than 30 %".into(),
+        }));
+        studies.push(Study {
+            check: c.id.clone(),
+            dx,
+            values,
+            references: refs,
+            errors,
+            order,
+            gci: f64::NAN,
+        });
+    }
+    out.status = crate::results::status_of(&out.checks);
+    out.extra = serde_json::json!({ "studies": studies });
+    out
+}

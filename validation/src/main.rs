@@ -150,7 +150,9 @@ fn job_for(name: &str, c: &Common) -> Result<Job<'static>, Box<CaseResult>> {
         let case = reg
             .load(c.profile, &c.sets)
             .map_err(|e| Box::new(runner::error_result(reg.name, c.profile, e.to_string())))?;
-        let observer = (reg.observer)(&case);
+        let observer = reg
+            .observe(&case)
+            .map_err(|e| Box::new(runner::error_result(reg.name, c.profile, e.to_string())))?;
         return Ok(Job {
             name: reg.name.to_string(),
             profile: c.profile,
@@ -167,6 +169,8 @@ fn job_for(name: &str, c: &Common) -> Result<Job<'static>, Box<CaseResult>> {
     if path.extension().is_some_and(|e| e == "toml") || path.exists() {
         let case = solver::case::Case::from_file_with_overrides(path, &c.sets)
             .map_err(|e| Box::new(runner::error_result(name, c.profile, e.to_string())))?;
+        let declared = cases::declared::Declared::new(&case, name, path.parent())
+            .map_err(|e| Box::new(runner::error_result(name, c.profile, e.to_string())))?;
         let stem = path
             .file_stem()
             .and_then(|s| s.to_str())
@@ -177,7 +181,7 @@ fn job_for(name: &str, c: &Common) -> Result<Job<'static>, Box<CaseResult>> {
             profile: c.profile,
             case,
             file: name.to_string(),
-            observer: Box::new(Generic),
+            observer: cases::declared::WithDeclared::boxed(Box::new(Generic), declared),
             checkpoint_every: None,
             resume: false,
             vtk: c.vtk,

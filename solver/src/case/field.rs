@@ -1,48 +1,58 @@
-//! Initial fields given as expressions of the position x, y (m), parsed with the `exmex`
-//! crate: the usual operators, `sin`, `cos`, `exp`, `sqrt`, ..., the constants `PI` and `E`.
-//! An expression is parsed and evaluated once at load time, so a bad one is refused with its
-//! key before anything runs.
+//! Initial fields given as expressions of the position x, y (m), and reference curves of
+//! the time t (s), read by [`super::expr`] (operators, functions and constants listed
+//! there). An expression is parsed and evaluated once at load time, so a bad one is refused
+//! with its key before anything runs.
 
+use super::expr::Expr;
 use crate::error::CaseError;
-use exmex::prelude::*;
 
 /// A parsed expression of x and y.
 #[derive(Debug, Clone)]
 pub struct Field {
-    expr: exmex::FlatEx<f64>,
-    /// For each of the expression's variables (sorted by name), whether it is y.
-    is_y: Vec<bool>,
+    expr: Expr,
 }
 
 impl Field {
     /// Parses `text` (the value of `key` in `file`): only x and y may appear.
     pub fn parse(file: &str, key: &str, text: &str) -> Result<Field, CaseError> {
-        let bad = |problem: String| CaseError::invalid(file, key, problem);
-        let expr = exmex::parse::<f64>(text)
-            .map_err(|e| bad(format!("cannot read the expression `{text}`: {e}")))?;
-        let mut is_y = Vec::new();
-        for v in expr.var_names() {
-            match v.as_str() {
-                "x" => is_y.push(false),
-                "y" => is_y.push(true),
-                other => {
-                    return Err(bad(format!(
-                        "the expression `{text}` uses `{other}`; only x and y (m) may appear"
-                    )))
-                }
-            }
-        }
-        Ok(Field { expr, is_y })
+        let expr = Expr::parse(text, &["x", "y"]).map_err(|e| {
+            CaseError::invalid(
+                file,
+                key,
+                format!("cannot read the expression `{text}`: {e}"),
+            )
+        })?;
+        Ok(Field { expr })
     }
 
-    /// The value at (x, y); NaN if the expression cannot be evaluated there.
+    /// The value at (x, y); NaN where the expression is undefined.
     pub fn at(&self, x: f64, y: f64) -> f64 {
-        let args: Vec<f64> = self
-            .is_y
-            .iter()
-            .map(|&is_y| if is_y { y } else { x })
-            .collect();
-        self.expr.eval(&args).unwrap_or(f64::NAN)
+        self.expr.eval(&[x, y])
+    }
+}
+
+/// A parsed expression of the time t (s): a reference curve of a declared check.
+#[derive(Debug, Clone)]
+pub struct Curve {
+    expr: Expr,
+}
+
+impl Curve {
+    /// Parses `text` (the value of `key` in `file`): only t may appear.
+    pub fn parse(file: &str, key: &str, text: &str) -> Result<Curve, CaseError> {
+        let expr = Expr::parse(text, &["t"]).map_err(|e| {
+            CaseError::invalid(
+                file,
+                key,
+                format!("cannot read the expression `{text}`: {e}"),
+            )
+        })?;
+        Ok(Curve { expr })
+    }
+
+    /// The value at t; NaN where the expression is undefined.
+    pub fn at(&self, t: f64) -> f64 {
+        self.expr.eval(&[t])
     }
 }
 
@@ -62,10 +72,19 @@ mod tests {
             1.5
         );
         let e = Field::parse("f.toml", "k", "x*z").unwrap_err().to_string();
-        assert!(e.contains("uses `z`"), "{e}");
+        assert!(e.contains("unknown name `z`"), "{e}");
         let e = Field::parse("f.toml", "k", "sin(x")
             .unwrap_err()
             .to_string();
         assert!(e.contains("cannot read the expression"), "{e}");
+    }
+
+    #[test]
+    fn curves_are_expressions_of_t() {
+        let c = Curve::parse("f.toml", "k", "exp(-2*t)").unwrap();
+        assert!((c.at(0.5) - (-1.0f64).exp()).abs() < 1e-15);
+        assert_eq!(Curve::parse("f.toml", "k", "2").unwrap().at(3.0), 2.0);
+        let e = Curve::parse("f.toml", "k", "x*t").unwrap_err().to_string();
+        assert!(e.contains("unknown name `x`"), "{e}");
     }
 }

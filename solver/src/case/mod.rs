@@ -12,8 +12,10 @@
 //! tree between steps 1 and 2, so an overridden value is checked exactly like a written one.
 //! The schema (every section and key) is in `schema`.
 
+pub mod expr;
 pub mod field;
 mod overrides;
+pub mod probes;
 mod schema;
 mod validate;
 

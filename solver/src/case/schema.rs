@@ -40,6 +40,12 @@ pub struct Case {
     /// Health checks that stop a run that blew up.
     #[serde(default)]
     pub health: Health,
+    /// Probes the harness records over time (`[[probes]]`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub probes: Vec<super::probes::Probe>,
+    /// Checks the harness makes on the probes (`[[checks]]`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub checks: Vec<super::probes::DeclaredCheck>,
 }
 
 /// The fluid domain box, m.
@@ -293,6 +299,11 @@ pub struct Block {
     /// [`crate::case::field`]); instead of `velocity`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity_field: Option<[String; 2]>,
+    /// Initial pressure as an expression of x and y (m), Pa: each particle gets the density
+    /// its phase's EOS gives at that pressure, and the mass ρ Δx² of its lattice cell
+    /// (instead of `initial.hydrostatic`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_field: Option<String>,
     /// Free-surface height of this block's hydrostatic column, m; overrides
     /// `initial.hydrostatic.surface` (e.g. a reservoir beside shallower tail water).
     #[serde(default)]

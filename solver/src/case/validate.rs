@@ -31,6 +31,7 @@ impl Case {
         self.check_time(file)?;
         self.check_physics(file)?;
         self.check_initial(file)?;
+        self.check_probes(file)?;
         positive(file, "health.density_band", self.health.density_band)?;
         non_negative(file, "health.domain_margin", self.health.domain_margin)
     }
@@ -275,6 +276,27 @@ impl Case {
                             format!("`{text}` is {v} at the block's centre ({xm}, {ym})"),
                         );
                     }
+                }
+            }
+            if let Some(text) = &b.pressure_field {
+                let key = k("pressure_field");
+                if self.initial.hydrostatic.is_some() {
+                    return bad(
+                        file,
+                        &key,
+                        "give `initial.hydrostatic` or a block's `pressure_field`, not both".into(),
+                    );
+                }
+                let f = super::field::Field::parse(file, &key, text)?;
+                let (lo, hi) = b.shape.bounds();
+                let (xm, ym) = (0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]));
+                let p = f.at(xm, ym);
+                if !p.is_finite() {
+                    return bad(
+                        file,
+                        &key,
+                        format!("`{text}` is {p} at the block's centre ({xm}, {ym})"),
+                    );
                 }
             }
             if let Some(sf) = b.hydrostatic_surface {

@@ -5,11 +5,13 @@
 //! records probes over time and turns them into checks.
 
 pub mod dam_break;
+pub mod declared;
 pub mod hysing;
 pub mod rising;
 pub mod rounding;
 pub mod still_tank;
 pub mod surface;
+pub mod verification;
 
 use crate::results::Check;
 use solver::case::Case;
@@ -118,6 +120,16 @@ impl Registered {
         o.extend((self.profile)(profile));
         o.extend(sets.iter().cloned());
         Case::from_toml_str(self.toml, self.file, &o)
+    }
+
+    /// The observer of a loaded case: the registered one, followed by the probes and checks
+    /// the case file declares.
+    pub fn observe(&self, case: &Case) -> Result<Box<dyn Observer>, solver::error::CaseError> {
+        let declared = declared::Declared::new(case, self.file, None)?;
+        Ok(declared::WithDeclared::boxed(
+            (self.observer)(case),
+            declared,
+        ))
     }
 
     /// This case with the kernel gradient correction of Bonet & Lok (1999): named
@@ -260,6 +272,7 @@ pub fn registry() -> Vec<Registered> {
     r.extend(hysing::register());
     r.extend(still_tank::register());
     r.extend(rounding::register());
+    r.extend(verification::register());
     // The paper's kernel with its gradient deficit corrected, beside the uncorrected runs.
     let corrected: Vec<Registered> = KERNEL_CORRECTED
         .iter()
@@ -337,7 +350,7 @@ pub struct Derived {
 
 /// Every derived result.
 pub fn derived() -> Vec<Derived> {
-    vec![
+    let mut d = vec![
         Derived {
             name: "laplace-drop-convergence",
             summary:
@@ -387,7 +400,9 @@ pub fn derived() -> Vec<Derived> {
                 .collect(),
             derive: rising::sweep_b,
         },
-    ]
+    ];
+    d.extend(verification::studies());
+    d
 }
 
 /// A case by name.
@@ -395,7 +410,8 @@ pub fn find(name: &str) -> Option<Registered> {
     registry().into_iter().find(|c| c.name == name)
 }
 
-/// Observer for a case file that is not registered: energy and momentum over time, no checks.
+/// Observer for a case file that is not registered: energy and momentum over time, no checks
+/// (the file's declared probes and checks follow, [`declared::WithDeclared`]).
 pub struct Generic;
 
 impl Observer for Generic {
