@@ -294,3 +294,35 @@ fn the_rates_do_not_depend_on_the_thread_count() {
     };
     assert_eq!(run(1), run(2));
 }
+
+#[test]
+fn a_checkpoint_of_a_periodic_channel_with_a_moving_wall_resumes_bitwise() {
+    let mut c = case(
+        true,
+        r#"surface_tension = { model = "zhang2022", sigma = 0.5 }"#,
+        "",
+    );
+    c.walls.velocity.insert(solver::case::Side::Top, [0.5, 0.0]);
+    let mut sim = Simulation::new(&c).unwrap();
+    for _ in 0..5 {
+        sim.step().unwrap();
+    }
+    let bytes = solver::checkpoint::to_bytes(&sim, b"x");
+    for _ in 0..5 {
+        sim.step().unwrap();
+    }
+    let (mut back, extra) = solver::checkpoint::from_bytes(&c, &bytes, "ck").unwrap();
+    assert_eq!(extra, b"x");
+    for _ in 0..5 {
+        back.step().unwrap();
+    }
+    let bits = |s: &Simulation| -> Vec<u64> {
+        s.fluid
+            .pos
+            .iter()
+            .chain(&s.fluid.vel)
+            .flat_map(|v| [v.x.to_bits(), v.y.to_bits()])
+            .collect()
+    };
+    assert_eq!(bits(&sim), bits(&back));
+}
