@@ -48,6 +48,7 @@ pub fn extrapolate<K: Kernel>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(w, (pw, gv))| {
+            let per = per; // a local copy: the image test stays out of the pair loop
             let xw = pos[w];
             let (mut sw, mut sp, mut srho_r) = (0.0, 0.0, V2::zeros());
             let mut sv = V2::zeros();

@@ -35,6 +35,7 @@ pub fn compute(fluid: &Fluid, volume: &[f64], lists: &ChunkedLists, out: &mut Ve
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, g_out)| {
+            let per = per; // a local copy: the image test stays out of the pair loop
             let (xi, ri, phi) = (pos[i], rho[i], phase[i]);
             let (mut g, mut m) = (V2::zeros(), [0.0f64; 4]);
             let (js, fws) = lists.get_with(i);

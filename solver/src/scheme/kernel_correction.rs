@@ -64,6 +64,7 @@ pub fn compute<K: Kernel>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, l_out)| {
+            let per = per; // a local copy: the image test stays out of the pair loop
             let xi = pos[i];
             // M = −Σ V r ⊗ r F with r = x_i − x_j and ∇_iW_ij = r F.
             let mut m = [0.0f64; 3];

@@ -105,10 +105,15 @@ pub fn fluid_lists<K: Kernel>(
         let s2 = 4.0 * hi * hi;
         // Σ_j V_j (v_j − v_i) ⊗ ∇W_ij as [xx, xy, yx, yy]; Eq. 5 is formed from it later.
         let (mut axx, mut axy, mut ayx, mut ayy) = (0.0, 0.0, 0.0, 0.0);
+        // `$periodic` is a literal, so the loop without periodic sides has no image step.
         macro_rules! scan {
-            ($range:expr, $later:literal) => {
+            ($range:expr, $later:literal, $periodic:literal) => {
                 for j in $range {
-                    let rij = per.image(xi - pos[j]);
+                    let rij = if $periodic {
+                        per.image(xi - pos[j])
+                    } else {
+                        xi - pos[j]
+                    };
                     let r2 = rij.x.mul_add(rij.x, rij.y * rij.y);
                     let inside = if uniform {
                         r2 <= s2
@@ -148,18 +153,18 @@ pub fn fluid_lists<K: Kernel>(
             let (ranges, k) = grid.periodic_ranges(xi);
             for &(a, b) in &ranges[..k] {
                 if !later_only {
-                    scan!(a..b.min(i), false);
+                    scan!(a..b.min(i), false, true);
                 }
-                scan!(a.max(i + 1)..b, true);
+                scan!(a.max(i + 1)..b, true, true);
             }
         } else {
             let [below, own, above] = grid.candidate_ranges(xi);
             if !later_only {
-                scan!(below.0..below.1, false);
-                scan!(own.0..i, false);
+                scan!(below.0..below.1, false, false);
+                scan!(own.0..i, false, false);
             }
-            scan!(i + 1..own.1, true);
-            scan!(above.0..above.1, true);
+            scan!(i + 1..own.1, true, false);
+            scan!(above.0..above.1, true, false);
         }
         csr.end_particle();
         [axx, axy, ayx, ayy]

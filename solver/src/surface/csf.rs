@@ -100,6 +100,7 @@ pub fn compute<K: Kernel>(
         phase,
         ..
     } = fluid;
+    let per = nb.periodic();
     // Pass 1: colour gradient and normal.
     state
         .grad
@@ -108,6 +109,7 @@ pub fn compute<K: Kernel>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, (g, (nrm, flag)))| {
+            let per = per; // a local copy: the image test stays out of the pair loop
             let (xi, phi, rhoi) = (pos[i], phase[i], rho[i]);
             let vi = mass[i] / rhoi;
             let mut s = V2::zeros();
@@ -116,7 +118,7 @@ pub fn compute<K: Kernel>(
                 if phase[j] == phi {
                     continue;
                 }
-                let rij = nb.periodic().image(xi - pos[j]);
+                let rij = per.image(xi - pos[j]);
                 let hij = 0.5 * (h[i] + h[j]);
                 let gw = rij * K::grad_factor(rij.norm(), hij);
                 let vj = mass[j] / rho[j];
@@ -141,6 +143,7 @@ pub fn compute<K: Kernel>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, (k, a))| {
+            let per = per; // a local copy: the image test stays out of the pair loop
             if flag[i] != Interface::Interface {
                 return;
             }
@@ -154,7 +157,7 @@ pub fn compute<K: Kernel>(
                 if flag[j] != Interface::Interface {
                     continue;
                 }
-                let rij = nb.periodic().image(xi - pos[j]);
+                let rij = per.image(xi - pos[j]);
                 let r = rij.norm();
                 let hij = 0.5 * (h[i] + h[j]);
                 let fw = K::grad_factor(r, hij);

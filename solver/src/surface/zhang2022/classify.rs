@@ -29,6 +29,7 @@ pub fn classify<K: Kernel>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, (flag, light))| {
+            let per = per; // a local copy: the image test stays out of the pair loop
             let (xi, hi, phi, rhoi) = (pos[i], h[i], phase[i], rho[i]);
             let reach = params.c * hi;
             let mut other = false;

@@ -119,12 +119,12 @@ impl Members<'_> {
     /// of i, without collecting them (a step allocates nothing).
     fn visit(&self, i: usize, rfit: f64, f: &mut dyn FnMut(usize, V2)) {
         let Fluid { pos, phase, .. } = self.fluid;
-        let (xi, phi) = (pos[i], phase[i]);
+        let (xi, phi, per) = (pos[i], phase[i], self.periodic);
         self.grid.for_each_candidate_range(xi, |range| {
             for k in range {
                 let j = self.sorted[k] as usize;
                 if j != i && phase[j] == phi {
-                    let d = self.periodic.image(pos[j] - xi);
+                    let d = per.image(pos[j] - xi);
                     if d.norm_squared() < rfit * rfit {
                         f(j, d);
                     }

@@ -30,6 +30,7 @@ pub fn smooth_curvature(
         .enumerate()
         .with_min_len(64)
         .for_each(|(i, out)| {
+            let periodic = periodic; // a local copy: the image test stays out of the pair loop
             let fitted = |j: usize| {
                 matches!(flags[j], Interface::Interface | Interface::FreeSurface)
                     && kappa[j].is_finite()
@@ -100,6 +101,7 @@ pub fn spread(
         .enumerate()
         .with_min_len(256)
         .for_each(|(j, s)| {
+            let per = per; // a local copy: the image test stays out of the pair loop
             if force[j] == V2::zeros() {
                 return;
             }
@@ -118,6 +120,7 @@ pub fn spread(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, a)| {
+            let per = per; // a local copy: the image test stays out of the pair loop
             let vi = vol[i];
             let mut f = if force[i] != V2::zeros() {
                 force[i] * vi / norm[i]
