@@ -48,13 +48,13 @@ pub fn extrapolate<K: Kernel>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(w, (pw, gv))| {
-            let per = per; // a local copy: the image test stays out of the pair loop
+            let pbc = per; // a local copy: the image test stays out of the pair loop
             let xw = pos[w];
             let (mut sw, mut sp, mut srho_r) = (0.0, 0.0, V2::zeros());
             let mut sv = V2::zeros();
             for &j in wall_fluid.get(w) {
                 let j = j as usize;
-                let r_wf = per.image(xw - f.pos[j]);
+                let r_wf = pbc.image(xw - f.pos[j]);
                 let wk = K::w(r_wf.norm(), f.h[j]);
                 sw += wk;
                 sp += f.p[j] * wk;

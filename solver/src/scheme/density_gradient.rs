@@ -35,7 +35,7 @@ pub fn compute(fluid: &Fluid, volume: &[f64], lists: &ChunkedLists, out: &mut Ve
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, g_out)| {
-            let per = per; // a local copy: the image test stays out of the pair loop
+            let pbc = per; // a local copy: the image test stays out of the pair loop
             let (xi, ri, phi) = (pos[i], rho[i], phase[i]);
             let (mut g, mut m) = (V2::zeros(), [0.0f64; 4]);
             let (js, fws) = lists.get_with(i);
@@ -44,7 +44,7 @@ pub fn compute(fluid: &Fluid, volume: &[f64], lists: &ChunkedLists, out: &mut Ve
                 if phase[j] != phi {
                     continue;
                 }
-                let r = per.image(xi - pos[j]);
+                let r = pbc.image(xi - pos[j]);
                 let gw = r * fw; // ∇_iW_ij
                 let v = volume[j];
                 g += (rho[j] - ri) * v * gw;

@@ -64,7 +64,7 @@ pub fn compute<K: Kernel>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, l_out)| {
-            let per = per; // a local copy: the image test stays out of the pair loop
+            let pbc = per; // a local copy: the image test stays out of the pair loop
             let xi = pos[i];
             // M = −Σ V r ⊗ r F with r = x_i − x_j and ∇_iW_ij = r F.
             let mut m = [0.0f64; 3];
@@ -76,12 +76,12 @@ pub fn compute<K: Kernel>(
             let (js, fws) = lists.get_with(i);
             for (&j, &fw) in js.iter().zip(fws) {
                 let j = j as usize;
-                add(per.image(xi - pos[j]), volume[j] * fw);
+                add(pbc.image(xi - pos[j]), volume[j] * fw);
             }
             let si = K::scale(h[i]);
             for &w in fluid_wall.get(i) {
                 let w = w as usize;
-                let r = per.image(xi - walls.pos[w]);
+                let r = pbc.image(xi - walls.pos[w]);
                 add(r, walls.volume[w] * K::grad_factor_at(r.norm(), &si));
             }
             *l_out = blended(m, full_divergence);

@@ -109,7 +109,7 @@ pub fn compute<K: Kernel>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, (g, (nrm, flag)))| {
-            let per = per; // a local copy: the image test stays out of the pair loop
+            let pbc = per; // a local copy: the image test stays out of the pair loop
             let (xi, phi, rhoi) = (pos[i], phase[i], rho[i]);
             let vi = mass[i] / rhoi;
             let mut s = V2::zeros();
@@ -118,7 +118,7 @@ pub fn compute<K: Kernel>(
                 if phase[j] == phi {
                     continue;
                 }
-                let rij = per.image(xi - pos[j]);
+                let rij = pbc.image(xi - pos[j]);
                 let hij = 0.5 * (h[i] + h[j]);
                 let gw = rij * K::grad_factor(rij.norm(), hij);
                 let vj = mass[j] / rho[j];
@@ -143,7 +143,7 @@ pub fn compute<K: Kernel>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, (k, a))| {
-            let per = per; // a local copy: the image test stays out of the pair loop
+            let pbc = per; // a local copy: the image test stays out of the pair loop
             if flag[i] != Interface::Interface {
                 return;
             }
@@ -157,7 +157,7 @@ pub fn compute<K: Kernel>(
                 if flag[j] != Interface::Interface {
                     continue;
                 }
-                let rij = per.image(xi - pos[j]);
+                let rij = pbc.image(xi - pos[j]);
                 let r = rij.norm();
                 let hij = 0.5 * (h[i] + h[j]);
                 let fw = K::grad_factor(r, hij);

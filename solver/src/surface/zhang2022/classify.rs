@@ -29,7 +29,7 @@ pub fn classify<K: Kernel>(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, (flag, light))| {
-            let per = per; // a local copy: the image test stays out of the pair loop
+            let pbc = per; // a local copy: the image test stays out of the pair loop
             let (xi, hi, phi, rhoi) = (pos[i], h[i], phase[i], rho[i]);
             let reach = params.c * hi;
             let mut other = false;
@@ -39,7 +39,7 @@ pub fn classify<K: Kernel>(
             let (js, fws) = inp.fluid_lists.get_with(i);
             for (&j, &fw) in js.iter().zip(fws) {
                 let j = j as usize;
-                let d = per.image(pos[j] - xi);
+                let d = pbc.image(pos[j] - xi);
                 let r2 = d.norm_squared();
                 if phase[j] != phi && r2 <= reach * reach {
                     other = true;
@@ -52,7 +52,7 @@ pub fn classify<K: Kernel>(
             let si = K::scale(hi);
             for &w in inp.fluid_wall.get(i) {
                 let w = w as usize;
-                let d = per.image(walls.pos[w] - xi);
+                let d = pbc.image(walls.pos[w] - xi);
                 let r2 = d.norm_squared();
                 let fw = K::grad_factor_at(r2.sqrt(), &si);
                 div -= walls.volume[w] * fw * r2;

@@ -30,7 +30,7 @@ pub fn smooth_curvature(
         .enumerate()
         .with_min_len(64)
         .for_each(|(i, out)| {
-            let periodic = periodic; // a local copy: the image test stays out of the pair loop
+            let pbc = periodic; // a local copy: the image test stays out of the pair loop
             let fitted = |j: usize| {
                 matches!(flags[j], Interface::Interface | Interface::FreeSurface)
                     && kappa[j].is_finite()
@@ -45,7 +45,7 @@ pub fn smooth_curvature(
                 for k in range {
                     let j = sorted[k] as usize;
                     if j != i && phase[j] == phase[i] && fitted(j) {
-                        let r = periodic.image(pos[j] - pos[i]).norm();
+                        let r = pbc.image(pos[j] - pos[i]).norm();
                         if r < rfit {
                             let wj = weight(r / rfit);
                             s += wj * kappa[j];
@@ -101,7 +101,7 @@ pub fn spread(
         .enumerate()
         .with_min_len(256)
         .for_each(|(j, s)| {
-            let per = per; // a local copy: the image test stays out of the pair loop
+            let pbc = per; // a local copy: the image test stays out of the pair loop
             if force[j] == V2::zeros() {
                 return;
             }
@@ -109,7 +109,7 @@ pub fn spread(
             for &k in nb.get(j) {
                 let k = k as usize;
                 acc +=
-                    vol[k] * weight_sq(per.image(pos[j] - pos[k]).norm_squared() * inv_4h2(j, k));
+                    vol[k] * weight_sq(pbc.image(pos[j] - pos[k]).norm_squared() * inv_4h2(j, k));
             }
             *s = acc;
         });
@@ -120,7 +120,7 @@ pub fn spread(
         .enumerate()
         .with_min_len(256)
         .for_each(|(i, a)| {
-            let per = per; // a local copy: the image test stays out of the pair loop
+            let pbc = per; // a local copy: the image test stays out of the pair loop
             let vi = vol[i];
             let mut f = if force[i] != V2::zeros() {
                 force[i] * vi / norm[i]
@@ -130,7 +130,7 @@ pub fn spread(
             for &j in nb.get(i) {
                 let j = j as usize;
                 if force[j] != V2::zeros() {
-                    let w = weight_sq(per.image(pos[i] - pos[j]).norm_squared() * inv_4h2(i, j));
+                    let w = weight_sq(pbc.image(pos[i] - pos[j]).norm_squared() * inv_4h2(i, j));
                     f += force[j] * vi * w / norm[j];
                 }
             }
