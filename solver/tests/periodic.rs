@@ -166,15 +166,18 @@ fn a_translated_lattice_keeps_every_neighbour_list_and_rate() {
     for (walls_y, shifts) in [
         (
             false,
+            // The disk (centre (0.1, 0.2), radius 0.08) ends up across x = 0, across y = 0,
+            // across both, and away from the sides.
             vec![
+                V2::new(0.33, 0.0),
+                V2::new(0.0, 0.17),
+                V2::new(0.317, 0.183),
                 V2::new(0.13, 0.0),
-                V2::new(0.0, 0.29),
-                V2::new(0.371, 0.057),
             ],
         ),
         // With walls on y the shift along x is a whole number of Δx, so the fluid meets the
-        // wall lattice as before.
-        (true, vec![V2::new(0.14, 0.0), V2::new(0.32, 0.0)]),
+        // wall lattice as before; the disk ends up across x = 0 and away from it.
+        (true, vec![V2::new(0.32, 0.0), V2::new(0.14, 0.0)]),
     ] {
         for physics in models {
             for extra in [
@@ -185,10 +188,22 @@ fn a_translated_lattice_keeps_every_neighbour_list_and_rate() {
                 let mut sim = Simulation::new(&case(walls_y, physics, extra)).unwrap();
                 disorder(&mut sim, 7);
                 sim.compute_derivatives();
+                let mut straddled = [false; 2];
                 for &s in &shifts {
                     let what = format!("walls {walls_y}, [{physics}], [{extra}], shift {s:?}");
-                    assert_same_rates(&sim, &translated(&sim, s), &what);
+                    let t = translated(&sim, s);
+                    assert_same_rates(&sim, &t, &what);
+                    for (k, seen) in straddled.iter_mut().enumerate() {
+                        let gas = (0..t.n_fluid()).filter(|&i| t.fluid.phase[i] == 1);
+                        let (lo, hi) = gas.fold((false, false), |(lo, hi), i| {
+                            let x = t.fluid.pos[i][k];
+                            (lo || x < 0.05, hi || x > 0.35)
+                        });
+                        *seen |= lo && hi;
+                    }
                 }
+                // The interface was carried across each periodic side at least once.
+                assert_eq!(straddled, [true, !walls_y], "{physics} {extra}");
             }
         }
     }
