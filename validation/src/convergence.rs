@@ -30,6 +30,15 @@ pub struct Study {
 pub fn derive(name: &str, inputs: &[CaseResult]) -> CaseResult {
     let first = &inputs[0];
     let mut out = combined(name, inputs);
+    if marked_broken(&mut out, inputs) {
+        return out;
+    }
+    derive_studies(out, first, inputs)
+}
+
+/// Makes `out` an error result and returns true when some input diverged or failed to run
+/// (no study can be made from it).
+fn marked_broken(out: &mut CaseResult, inputs: &[CaseResult]) -> bool {
     if let Some(bad) = inputs
         .iter()
         .find(|r| r.status == Status::Diverged || r.status == Status::Error)
@@ -42,9 +51,9 @@ pub fn derive(name: &str, inputs: &[CaseResult]) -> CaseResult {
             )
             .to_lowercase(),
         );
-        return out;
+        return true;
     }
-    derive_studies(out, first, inputs)
+    false
 }
 
 /// A result that stands for several runs: their particles (largest), steps and wall time
@@ -140,16 +149,7 @@ fn derive_studies(mut out: CaseResult, first: &CaseResult, inputs: &[CaseResult]
 /// 0.5 for the error to count as falling with resolution.
 pub fn derive_errors(name: &str, inputs: &[CaseResult]) -> CaseResult {
     let mut out = combined(name, inputs);
-    if let Some(bad) = inputs
-        .iter()
-        .find(|r| r.status == Status::Diverged || r.status == Status::Error)
-    {
-        out.status = Status::Error;
-        out.error = Some(format!(
-            "input {} is {}: no convergence study",
-            bad.case,
-            format!("{:?}", bad.status).to_lowercase()
-        ));
+    if marked_broken(&mut out, inputs) {
         return out;
     }
     let mut studies = Vec::new();

@@ -29,6 +29,13 @@ const CHANNEL: [(&str, f64, f64); 3] = [
     ("fine", 0.05, 0.025),
 ];
 
+/// Taylor-Green levels: 25, 50 and 100 spacings per period (20, 25, 30 in the quick profile).
+const VORTEX: [(&str, f64, f64); 3] = [
+    ("coarse", 0.05, 0.04),
+    ("medium", 0.04, 0.02),
+    ("fine", 1.0 / 30.0, 0.01),
+];
+
 const SPECS: [Spec; 5] = [
     Spec {
         name: "poiseuille",
@@ -53,11 +60,7 @@ const SPECS: [Spec; 5] = [
         summary: "Taylor-Green vortex at Re = 100, doubly periodic: kinetic-energy decay",
         file: "validation/cases/taylor-green-re100.toml",
         toml: include_str!("../../cases/taylor-green-re100.toml"),
-        levels: [
-            ("coarse", 0.05, 0.04),
-            ("medium", 0.04, 0.02),
-            ("fine", 1.0 / 30.0, 0.01),
-        ],
+        levels: VORTEX,
         quick_end: 0.2,
         standard_end: None,
     },
@@ -66,11 +69,7 @@ const SPECS: [Spec; 5] = [
         summary: "Taylor-Green vortex at Re = 1000, doubly periodic: kinetic-energy decay",
         file: "validation/cases/taylor-green-re1000.toml",
         toml: include_str!("../../cases/taylor-green-re1000.toml"),
-        levels: [
-            ("coarse", 0.05, 0.04),
-            ("medium", 0.04, 0.02),
-            ("fine", 1.0 / 30.0, 0.01),
-        ],
+        levels: VORTEX,
         quick_end: 0.2,
         standard_end: None,
     },
