@@ -116,9 +116,9 @@ const PROFILES: [[LevelFn; 3]; 5] = [
 ];
 
 /// No probes of its own: a verification case is what its file declares.
-struct Declared;
+struct FileOnly;
 
-impl Observer for Declared {
+impl Observer for FileOnly {
     fn columns(&self) -> Vec<String> {
         Vec::new()
     }
@@ -131,7 +131,7 @@ impl Observer for Declared {
 }
 
 fn declared(_: &Case) -> Box<dyn Observer> {
-    Box::new(Declared)
+    Box::new(FileOnly)
 }
 
 /// The levels of spec `c`, with `variant` overrides appended and `suffix` after the name.
