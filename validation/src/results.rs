@@ -8,19 +8,9 @@ fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> 
     Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
-/// How a tolerance is applied.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ToleranceKind {
-    /// |value − reference| ≤ tolerance.
-    Abs,
-    /// |value − reference| ≤ tolerance · |reference|.
-    Rel,
-    /// value ≥ reference − tolerance (a one-sided claim such as "more than 0.3 m/s").
-    AtLeast,
-    /// value ≤ reference + tolerance (a one-sided claim such as "less than 0.03 m/s").
-    AtMost,
-}
+/// How a tolerance is applied: one type for the registered checks and the ones a case file
+/// declares (`solver::case::probes`).
+pub use solver::case::probes::Tolerance as ToleranceKind;
 
 /// One metric compared with its reference.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -119,7 +119,7 @@ impl Probe {
     }
 }
 
-/// How a tolerance is applied (as the harness's checks).
+/// How a tolerance is applied (the harness's checks use this type too).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Tolerance {
@@ -127,9 +127,9 @@ pub enum Tolerance {
     Abs,
     /// |value − reference| ≤ tolerance · |reference|.
     Rel,
-    /// value ≥ reference − tolerance.
+    /// value ≥ reference − tolerance (a one-sided claim such as "more than 0.3 m/s").
     AtLeast,
-    /// value ≤ reference + tolerance.
+    /// value ≤ reference + tolerance (a one-sided claim such as "less than 0.03 m/s").
     AtMost,
 }
 

@@ -6,9 +6,7 @@
 
 use super::{Observer, Series};
 use crate::results::{Check, CheckSpec, Expect, ToleranceKind};
-use solver::case::probes::{
-    Axis, CheckKind, DeclaredCheck, End, Probe, ProbeKind, Quantity, Tolerance,
-};
+use solver::case::probes::{Axis, CheckKind, DeclaredCheck, End, Probe, ProbeKind, Quantity};
 use solver::case::Case;
 use solver::error::CaseError;
 use solver::particles::V2;
@@ -134,7 +132,10 @@ impl Declared {
             }
             ProbeKind::Area => out.push(sel.iter().map(|&i| vol(i)).sum()),
             ProbeKind::Circularity => {
-                let member: Vec<bool> = (0..f.len()).map(|i| self.selects(k, sim, i)).collect();
+                let mut member = vec![false; f.len()];
+                for &i in &sel {
+                    member[i] = true;
+                }
                 let vols: Vec<f64> = (0..f.len()).map(vol).collect();
                 out.push(crate::metrics::contour::outline(&f.pos, &vols, &member).circularity);
             }
@@ -184,7 +185,7 @@ impl Declared {
         let expect = match c.kind {
             CheckKind::RmsToCurve => Expect::of_kind(ToleranceKind::AtMost, 0.0, c.tolerance),
             _ => Expect::of_kind(
-                kind_of(c.tolerance_kind.expect("validated")),
+                c.tolerance_kind.expect("validated"),
                 c.reference.expect("validated"),
                 c.tolerance,
             ),
@@ -248,7 +249,8 @@ pub struct WithDeclared {
 impl WithDeclared {
     /// `inner`, then `declared` (`inner` alone when nothing is declared).
     pub fn boxed(inner: Box<dyn Observer>, declared: Declared) -> Box<dyn Observer> {
-        if declared.is_empty() && declared.checks.is_empty() {
+        // Checks need declared probes (the case validation sees to it).
+        if declared.is_empty() {
             return inner;
         }
         Box::new(WithDeclared { inner, declared })
@@ -453,27 +455,12 @@ pub(crate) fn damping_rate(s: &[(f64, f64)]) -> f64 {
     -(sxy / sxx)
 }
 
-fn kind_of(t: Tolerance) -> ToleranceKind {
-    match t {
-        Tolerance::Abs => ToleranceKind::Abs,
-        Tolerance::Rel => ToleranceKind::Rel,
-        Tolerance::AtLeast => ToleranceKind::AtLeast,
-        Tolerance::AtMost => ToleranceKind::AtMost,
-    }
-}
-
-fn kind_name(k: CheckKind) -> &'static str {
-    match k {
-        CheckKind::ValueAt => "value_at",
-        CheckKind::Final => "final",
-        CheckKind::Max => "max",
-        CheckKind::Min => "min",
-        CheckKind::TimeOfMax => "time_of_max",
-        CheckKind::TimeOfMin => "time_of_min",
-        CheckKind::RmsToCurve => "rms_to_curve",
-        CheckKind::Period => "period",
-        CheckKind::DampingRate => "damping_rate",
-    }
+/// The kind's name as the case file writes it.
+fn kind_name(k: CheckKind) -> String {
+    serde_json::to_value(k)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
 }
 
 /// Reads the CSV curve of `checks[i]`: a header row, then rows of numbers; the named
