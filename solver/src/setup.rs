@@ -84,8 +84,7 @@ pub fn build(case: &Case, file: &str) -> Result<(Fluid, WallParticles), CaseErro
                         }
                         rho
                     }
-                    (Some(hy), None) => {
-                        let (col, surface) = hy;
+                    (Some((col, surface)), None) => {
                         let surface = b.hydrostatic_surface.unwrap_or(*surface);
                         let depth = (surface - V2::new(x, y).dot(&up)).max(0.0);
                         eos.density(col.hydrostatic_pressure(gmag, depth))
