@@ -4,6 +4,7 @@
 #![deny(missing_docs)]
 
 pub mod cases;
+pub mod claims;
 pub mod compare;
 pub mod convergence;
 pub mod ensemble;

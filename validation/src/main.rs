@@ -86,9 +86,18 @@ struct Common {
     /// Run each case N times, members 1..N from initial positions perturbed by at most
     /// 1e-6 Δx (seeded, deterministic; member 0 unperturbed, written where a single run
     /// writes, the others in OUT/CASE/ensemble/member-K): a check passes or fails only where
-    /// every member agrees, else it is inconclusive.
-    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
-    ensemble: u64,
+    /// every member agrees, else it is inconclusive. Without it, the rising-bubble runs of
+    /// the standard profile run as ensembles of three, every other case once.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    ensemble: Option<u64>,
+}
+
+impl Common {
+    /// The ensemble size of case `name`: `--ensemble`, else the case's default.
+    fn members(&self, name: &str) -> u64 {
+        self.ensemble
+            .unwrap_or_else(|| cases::default_members(name, self.profile))
+    }
 }
 
 #[derive(Args)]
@@ -453,7 +462,7 @@ fn list() -> ExitCode {
 /// `run`: one case (an ensemble of it with `--ensemble`).
 fn run(a: RunArgs) -> ExitCode {
     let display = runner::Display::new(a.common.quiet);
-    let members = a.common.ensemble;
+    let members = a.common.members(&a.case);
     let threads = rayon::current_num_threads();
     let tasks: Vec<(String, u64)> = (0..members).map(|k| (a.case.clone(), k)).collect();
     let ran = runner::concurrent::run(
@@ -507,10 +516,9 @@ fn all(a: AllArgs) -> ExitCode {
     let threads = (rayon::current_num_threads() / jobs).max(1);
     let order = largest_first(&mine, &a.common);
     let display = runner::Display::new(a.common.quiet);
-    let members = a.common.ensemble;
     let tasks: Vec<(String, u64)> = order
         .iter()
-        .flat_map(|n| (0..members).map(move |k| (n.clone(), k)))
+        .flat_map(|n| (0..a.common.members(n)).map(move |k| (n.clone(), k)))
         .collect();
     let ran = runner::concurrent::run(
         &tasks,
@@ -523,8 +531,8 @@ fn all(a: AllArgs) -> ExitCode {
             }
             Err(r) => *r,
         },
-        |(_, k), r| {
-            if members == 1 {
+        |(name, k), r| {
+            if a.common.members(name) == 1 {
                 display.println(&result_lines(r));
             } else {
                 display.println(&format!("  {} member {k}: done\n", r.case));
@@ -539,6 +547,7 @@ fn all(a: AllArgs) -> ExitCode {
             .filter(|((name, _), _)| name == n)
             .map(|(_, r)| r.clone())
             .collect();
+        let members = a.common.members(n);
         let r = combined(of_case, members, &a.common.out);
         if members > 1 {
             print_result(&r);

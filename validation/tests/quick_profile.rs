@@ -120,13 +120,57 @@ fn quick_profile_writes_every_result_and_the_summary() {
     every_link_resolves(&out);
     comparing_a_run_with_itself_flips_nothing(&out);
     insta::assert_snapshot!(snap);
+    insta::assert_snapshot!("claims", claims_summary(&out));
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// The claims page's table (`claims.json`), rounded: each claim's verdict, each measure's
+/// values at both levels and the weakly compressible variant's, its verdict and reason.
+fn claims_summary(out: &Path) -> String {
+    let claims: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("claims.json")).unwrap()).unwrap();
+    let mut text = String::new();
+    let reading = |r: &serde_json::Value| {
+        format!(
+            "{} {} {}",
+            r["case"].as_str().unwrap(),
+            round(r["value"].as_f64().unwrap_or(f64::NAN), 3),
+            r["verdict"].as_str().unwrap()
+        )
+    };
+    for c in claims.as_array().unwrap() {
+        text.push_str(&format!(
+            "{}: {}\n",
+            c["code"].as_str().unwrap(),
+            c["verdict"].as_str().unwrap()
+        ));
+        for m in c["measures"].as_array().unwrap() {
+            let levels: Vec<String> = m["levels"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(reading)
+                .collect();
+            text.push_str(&format!(
+                "  {} [{}] wc: {} -> {} ({})\n",
+                m["check"].as_str().unwrap(),
+                levels.join("; "),
+                m.get("wc").map_or("-".to_string(), reading),
+                m["verdict"].as_str().unwrap(),
+                m["reason"].as_str().unwrap()
+            ));
+        }
+    }
+    assert!(text.contains("A1: ") && text.contains("D1: "), "{text}");
+    text
 }
 
 /// Every `href` and `src` of the report's pages names a file that exists, relative to the
 /// page (the report works offline from its folder), and every PNG is under 300 KB.
 fn every_link_resolves(out: &Path) {
     let mut pages = vec![out.join("index.html")];
+    assert!(out.join("claims.html").is_file(), "no claims page");
+    pages.push(out.join("claims.html"));
     // The scorecard cases are in every profile, so the page is always written.
     assert!(out.join("scorecard.html").is_file(), "no scorecard page");
     pages.push(out.join("scorecard.html"));

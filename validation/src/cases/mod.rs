@@ -400,9 +400,43 @@ pub fn derived() -> Vec<Derived> {
                 .collect(),
             derive: rising::sweep_b,
         },
+        Derived {
+            name: "rising-bubble-sweep-coarse",
+            summary: "the case-A sweep at twice the particle spacing",
+            inputs: rising::RATIOS_A
+                .iter()
+                .map(|&r| leak(format!("{}-coarse", rising::name_a(r, false))))
+                .collect(),
+            derive: rising::sweep_a,
+        },
+        Derived {
+            name: "bubble-pair-sweep-coarse",
+            summary: "the case-B sweep at twice the particle spacing",
+            inputs: rising::RATIOS_B
+                .iter()
+                .map(|&r| leak(format!("{}-coarse", rising::name_b(r, false))))
+                .collect(),
+            derive: rising::sweep_b,
+        },
     ];
     d.extend(verification::studies());
     d
+}
+
+/// How many ensemble members a case runs with when `--ensemble` is not given: three for the
+/// paper-parameter rising-bubble runs (both levels) in the standard profile (their verdicts
+/// have flipped with round-off at this resolution), one otherwise (the weakly compressible
+/// variants too: each costs about three of their paper-parameter runs).
+pub fn default_members(name: &str, profile: Profile) -> u64 {
+    static RISING: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
+    let rising = RISING
+        .get_or_init(|| rising::register().iter().map(|r| r.name).collect())
+        .contains(&name);
+    if rising && !name.ends_with("-wc") && profile == Profile::Standard {
+        3
+    } else {
+        1
+    }
 }
 
 /// A case by name.
@@ -436,5 +470,50 @@ impl Observer for Generic {
     }
     fn checks(&self, _series: &Series) -> Vec<Check> {
         Vec::new()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_paper_rising_runs_are_ensembles_of_three_in_the_standard_profile_only() {
+        for name in [
+            "rising-bubble-0.11",
+            "bubble-pair-0.44-coarse",
+            "rising-bubble-0.11-buoyancy",
+        ] {
+            assert_eq!(default_members(name, Profile::Standard), 3, "{name}");
+            assert_eq!(default_members(name, Profile::Quick), 1, "{name}");
+            assert_eq!(default_members(name, Profile::Paper), 1, "{name}");
+        }
+        for name in [
+            "rising-bubble-0.11-wc",
+            "rising-bubble-0.11-morris2000",
+            "hysing-tc1-fine",
+        ] {
+            assert_eq!(default_members(name, Profile::Standard), 1, "{name}");
+        }
+    }
+
+    #[test]
+    fn a_coarse_level_has_twice_the_spacing_and_the_variant_its_sound_speed() {
+        let load = |n: &str| find(n).unwrap().load(Profile::Standard, &[]).unwrap();
+        let (fine, coarse, wc) = (
+            load("rising-bubble-0.11"),
+            load("rising-bubble-0.11-coarse"),
+            load("rising-bubble-0.11-wc"),
+        );
+        assert_eq!(coarse.numerics.dx, 2.0 * fine.numerics.dx);
+        assert_eq!(wc.numerics.dx, fine.numerics.dx);
+        let c0 = |case: &Case, k: usize| {
+            let p = &case.phases[k];
+            (p.eos.gamma * p.eos.p_r / p.rho0).sqrt()
+        };
+        assert!((c0(&wc, 0) - rising::WC_SOUND_SPEED).abs() < 1e-9);
+        assert_eq!(wc.phases[0].eos.p_r, wc.phases[1].eos.p_r);
+        assert_eq!(wc.phases[1].rho0, fine.phases[1].rho0);
+        assert_eq!(wc.physics.surface_tension, fine.physics.surface_tension);
     }
 }

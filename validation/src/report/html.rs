@@ -24,13 +24,22 @@ pub fn status_name(s: Status) -> &'static str {
     }
 }
 
-/// Style sheet shared by every page: readable on a narrow screen, no network.
+/// Style sheet shared by every page, no network. On a narrow screen (below 40 em) a table of
+/// class `cards` shows each row as a card, each cell headed by its `data-label`, so no
+/// column is off-screen.
 pub const CSS: &str = "body { font-family: sans-serif; margin: 1em; max-width: 70em; } \
 table { border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; } \
 td, th { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: left; vertical-align: top; } \
 .pass { color: #066; font-weight: bold; } .fail, .diverged, .error { color: #b00; font-weight: bold; } .unresolved, .inconclusive { color: #a60; font-weight: bold; } \
 .scroll { overflow-x: auto; } small { color: #555; } img { max-width: 100%; height: auto; } \
-pre { overflow-x: auto; background: #f6f6f6; padding: 0.5em; font-size: 0.8em; }";
+pre { overflow-x: auto; background: #f6f6f6; padding: 0.5em; font-size: 0.8em; } \
+tr.claim td { background: #f3f3f3; } \
+@media (max-width: 40em) { body { margin: 0.5em; } \
+table.cards, table.cards tbody, table.cards tr, table.cards td { display: block; } \
+table.cards tr:first-child { display: none; } \
+table.cards tr { border: 1px solid #ccc; margin: 0 0 0.6em; padding: 0.2em; } \
+table.cards td { border: none; padding: 0.1em 0.3em; } \
+table.cards td[data-label]::before { content: attr(data-label) \": \"; font-weight: bold; color: #333; } }";
 
 /// The start of every page up to and including `<body>`: charset, narrow-screen viewport,
 /// the title and the shared style sheet (no network).
@@ -81,7 +90,7 @@ pub fn outcome_html(c: &CaseResult) -> String {
 /// The checks of a case as an HTML table.
 pub fn checks_table(c: &CaseResult) -> String {
     let mut h = String::new();
-    h.push_str("<div class=\"scroll\"><table><tr><th>check</th><th>at (s)</th><th>value</th><th>reference</th><th>tolerance</th><th>unit</th><th>result</th><th>source and basis</th></tr>\n");
+    h.push_str("<div class=\"scroll\"><table class=\"cards\"><tr><th>check</th><th>at (s)</th><th>value</th><th>reference</th><th>tolerance</th><th>unit</th><th>result</th><th>source and basis</th></tr>\n");
     for k in &c.checks {
         let tol = match k.tolerance_kind {
             ToleranceKind::Abs => format!("± {}", num(k.tolerance)),
@@ -91,7 +100,7 @@ pub fn checks_table(c: &CaseResult) -> String {
         };
         let _ = writeln!(
                 h,
-                "<tr><td>{}<br><small>{}</small></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\">{}{}</td><td><small>{}<br><i>{}</i></small></td></tr>",
+                "<tr><td data-label=\"check\">{}<br><small>{}</small></td><td data-label=\"at (s)\">{}</td><td data-label=\"value\">{}</td><td data-label=\"reference\">{}</td><td data-label=\"tolerance\">{}</td><td data-label=\"unit\">{}</td><td data-label=\"result\" class=\"{}\">{}{}</td><td data-label=\"source and basis\"><small>{}<br><i>{}</i></small></td></tr>",
                 esc(&k.id),
                 esc(&k.metric),
                 k.at.map_or("–".into(), num),

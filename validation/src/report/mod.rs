@@ -1,13 +1,16 @@
-//! The report: `summary.json`, the index page with every case's checks, a page per case
-//! ([`case_page`]) and the scorecard of the surface-tension models ([`scorecard`]). Shared
-//! HTML pieces are in [`html`]; plots in [`crate::plots`].
+//! The report: `summary.json`; the index page, which opens with the answer (the claims'
+//! verdicts, each group's statuses, the key figures), then each group's cases, then every
+//! case's checks; a page per case ([`case_page`]); the paper's claims ([`claims_page`],
+//! `claims.json`); the scorecard of the surface-tension models ([`scorecard`]). Shared HTML
+//! pieces are in [`html`]; plots in [`crate::plots`].
 
 pub mod case_page;
+pub mod claims_page;
 pub mod html;
 pub mod scorecard;
 
-use crate::results::{write_atomic, CaseResult, Summary};
-use html::{checks_table, esc, outcome_html, page_head, status_name};
+use crate::results::{write_atomic, CaseResult, Status, Summary};
+use html::{checks_table, esc, num, outcome_html, page_head, status_name};
 use scorecard::in_scorecard;
 use std::fmt::Write;
 use std::path::Path;
@@ -55,29 +58,142 @@ pub fn write(dir: &Path, results: &[CaseResult]) -> std::io::Result<()> {
             scorecard::page(results).as_bytes(),
         )?;
     }
-    write_atomic(&dir.join("index.html"), html(&summary).as_bytes())
+    let claims = crate::claims::table(results);
+    if !claims.is_empty() {
+        let json = serde_json::to_string_pretty(&claims).map_err(std::io::Error::other)?;
+        write_atomic(&dir.join("claims.json"), json.as_bytes())?;
+        write_atomic(
+            &dir.join("claims.html"),
+            claims_page::page(&claims).as_bytes(),
+        )?;
+    }
+    write_atomic(&dir.join("index.html"), html(&summary, &claims).as_bytes())
 }
 
-fn html(s: &Summary) -> String {
-    let mut h = String::new();
-    let machine = format!(
-        "{} threads, {} {}",
-        s.cases.first().map_or(0, |c| c.threads),
-        std::env::consts::OS,
-        std::env::consts::ARCH
-    );
-    h.push_str(&page_head("Validation report"));
-    let _ = write!(
-        h,
-        r#"<h1>Validation report</h1>
-<p>Profile <b>{}</b>, commit <code>{}</code>, machine: {}. Each case links to its page with plots.</p>
-<div class="scroll"><table><tr><th>case</th><th>status</th><th>checks passed</th><th>particles</th><th>steps</th><th>particle-steps/s</th><th>wall s</th><th>kernel</th><th>Δt governed by</th></tr>
-"#,
-        esc(&s.profile),
-        esc(&s.git_commit),
-        esc(&machine)
-    );
-    for c in &s.cases {
+/// The report's groups, in the order the index shows them.
+pub const GROUPS: [&str; 4] = [
+    "The paper's claims",
+    "Standard benchmarks and verification",
+    "Model comparison",
+    "Convergence studies",
+];
+
+/// The group (an index into [`GROUPS`]) a case belongs to, from its name: the studies over
+/// resolutions; the runs of another surface-tension model or of the kernel gradient
+/// correction beside the paper's; the paper's own cases (rising bubbles, square drop and
+/// bubble, dam breaks) with their variants and sweeps; every other case.
+pub fn group_of(case: &str) -> usize {
+    const PAPER: [&str; 5] = [
+        "rising-bubble",
+        "bubble-pair",
+        "square-drop",
+        "square-bubble",
+        "dam-break",
+    ];
+    const OTHER: [&str; 3] = ["-morris2000", "-adami2010", "-bonet-lok1999"];
+    if case.ends_with("-convergence") {
+        3
+    } else if OTHER.iter().any(|m| case.contains(m)) {
+        2
+    } else if PAPER.iter().any(|p| case.starts_with(p)) {
+        0
+    } else {
+        1
+    }
+}
+
+/// The key figures the index shows first: (case, check).
+const KEY_FIGURES: [(&str, &str); 7] = [
+    ("hysing-tc1-fine", "v_max"),
+    ("hysing-tc1-fine", "c_min"),
+    ("hysing-tc1-fine", "yc_t3"),
+    ("laplace-drop-fine", "pressure_jump"),
+    ("laplace-drop-fine", "spurious_velocity"),
+    ("dam-break-wet-wendland-c2", "bore_x@t=0.47"),
+    (
+        "dam-break-dry-wendland-c2",
+        "front_rms:Koshizuka & Oka 1996",
+    ),
+];
+
+/// Counts of each status among some cases, as text (`3 pass, 2 fail`).
+fn status_counts<'a>(cases: impl Iterator<Item = &'a CaseResult> + Clone) -> String {
+    let all = [
+        Status::Pass,
+        Status::Fail,
+        Status::Inconclusive,
+        Status::Unresolved,
+        Status::Diverged,
+        Status::Error,
+    ];
+    let parts: Vec<String> = all
+        .iter()
+        .filter_map(|&st| {
+            let n = cases.clone().filter(|c| c.status == st).count();
+            (n > 0).then(|| format!("{n} {}", status_name(st)))
+        })
+        .collect();
+    parts.join(", ")
+}
+
+/// The answer first: the claims' verdicts, each group's count of statuses, the key figures.
+fn answer(s: &Summary, claims: &[crate::claims::ClaimRow]) -> String {
+    let mut h = String::from("<h2>The answer</h2>\n<ul>\n");
+    if !claims.is_empty() {
+        let n = |v: &str| claims.iter().filter(|c| c.verdict == v).count();
+        let _ = writeln!(
+            h,
+            "<li><a href=\"claims.html\">The paper's claims, one by one</a>: {} pass, {} fail, {} inconclusive, {} unresolved (of {}).</li>",
+            n("pass"),
+            n("fail"),
+            n("inconclusive"),
+            n("unresolved"),
+            claims.len()
+        );
+    }
+    for (g, name) in GROUPS.iter().enumerate() {
+        let cases = s.cases.iter().filter(move |c| group_of(&c.case) == g);
+        let count = cases.clone().count();
+        if count > 0 {
+            let _ = writeln!(
+                h,
+                "<li><a href=\"#group-{g}\">{}</a>: {count} cases: {}.</li>",
+                esc(name),
+                status_counts(cases)
+            );
+        }
+    }
+    h.push_str("</ul>\n");
+    let keys: Vec<(&CaseResult, &crate::results::Check)> = KEY_FIGURES
+        .iter()
+        .filter_map(|(case, id)| {
+            let c = s.cases.iter().find(|c| c.case == *case)?;
+            Some((c, c.checks.iter().find(|k| k.id == *id)?))
+        })
+        .collect();
+    if !keys.is_empty() {
+        h.push_str("<h3>Key figures</h3>\n<table class=\"cards\"><tr><th>case</th><th>check</th><th>value</th><th>reference</th><th>result</th></tr>\n");
+        for (c, k) in keys {
+            let _ = writeln!(
+                h,
+                "<tr><td data-label=\"case\"><a href=\"{0}/index.html\">{0}</a></td><td data-label=\"check\">{1}</td><td data-label=\"value\">{2} {3}</td><td data-label=\"reference\">{4} {3}</td><td data-label=\"result\" class=\"{5}\">{5}</td></tr>",
+                esc(&c.case),
+                esc(&k.id),
+                num(k.value),
+                esc(if k.unit == "-" { "" } else { &k.unit }),
+                num(k.reference),
+                k.verdict()
+            );
+        }
+        h.push_str("</table>\n");
+    }
+    h
+}
+
+/// The table of a group's cases.
+fn cases_table<'a>(cases: impl Iterator<Item = &'a CaseResult>) -> String {
+    let mut h = String::from("<div class=\"scroll\"><table class=\"cards\"><tr><th>case</th><th>status</th><th>checks passed</th><th>particles</th><th>steps</th><th>particle-steps/s</th><th>wall s</th><th>kernel</th><th>Δt governed by</th></tr>\n");
+    for c in cases {
         let passed = c.checks.iter().filter(|k| k.pass).count();
         let gov: Vec<String> = c
             .dt_governing
@@ -86,7 +202,7 @@ fn html(s: &Summary) -> String {
             .collect();
         let _ = writeln!(
             h,
-            "<tr><td><a href=\"{0}/index.html\">{0}</a></td><td class=\"{1}\">{1}</td><td>{2} / {3}</td><td>{4}</td><td>{5}</td><td>{6:.3e}</td><td>{7:.1}</td><td>{8}</td><td>{9}</td></tr>",
+            "<tr><td data-label=\"case\"><a href=\"{0}/index.html\">{0}</a></td><td data-label=\"status\" class=\"{1}\">{1}</td><td data-label=\"checks passed\">{2} / {3}</td><td data-label=\"particles\">{4}</td><td data-label=\"steps\">{5}</td><td data-label=\"particle-steps/s\">{6:.3e}</td><td data-label=\"wall s\">{7:.1}</td><td data-label=\"kernel\">{8}</td><td data-label=\"Δt governed by\">{9}</td></tr>",
             esc(&c.case),
             status_name(c.status),
             passed,
@@ -100,13 +216,50 @@ fn html(s: &Summary) -> String {
         );
     }
     h.push_str("</table></div>\n");
-    if s.cases.iter().any(|c| in_scorecard(&c.case)) {
-        h.push_str("<p><a href=\"scorecard.html\">Scorecard: every surface-tension model on the same tests</a></p>\n");
+    h
+}
+
+fn html(s: &Summary, claims: &[crate::claims::ClaimRow]) -> String {
+    let mut h = String::new();
+    let machine = format!(
+        "{} threads, {} {}",
+        s.cases.first().map_or(0, |c| c.threads),
+        std::env::consts::OS,
+        std::env::consts::ARCH
+    );
+    h.push_str(&page_head("Validation report"));
+    let _ = writeln!(
+        h,
+        "<h1>Validation report</h1>\n<p>Profile <b>{}</b>, commit <code>{}</code>, machine: {}. Each case links to its page with plots.</p>",
+        esc(&s.profile),
+        esc(&s.git_commit),
+        esc(&machine)
+    );
+    h.push_str(&answer(s, claims));
+    for (g, name) in GROUPS.iter().enumerate() {
+        let cases = s.cases.iter().filter(move |c| group_of(&c.case) == g);
+        if cases.clone().count() == 0 {
+            continue;
+        }
+        let _ = writeln!(
+            h,
+            "<h2 id=\"group-{g}\">{}</h2>\n<p>{}.</p>",
+            esc(name),
+            status_counts(cases.clone())
+        );
+        if g == 0 && !claims.is_empty() {
+            h.push_str("<p><a href=\"claims.html\">The claims, one by one</a></p>\n");
+        }
+        if g == 2 && s.cases.iter().any(|c| in_scorecard(&c.case)) {
+            h.push_str("<p><a href=\"scorecard.html\">Scorecard: every surface-tension model on the same tests</a></p>\n");
+        }
+        h.push_str(&cases_table(cases));
     }
+    h.push_str("<h2>Every case's checks</h2>\n");
     for c in &s.cases {
         let _ = writeln!(
             h,
-            "<h2 id=\"{0}\">{0} <span class=\"{1}\">{1}</span></h2>",
+            "<h3 id=\"{0}\">{0} <span class=\"{1}\">{1}</span></h3>",
             esc(&c.case),
             status_name(c.status)
         );
@@ -118,4 +271,28 @@ fn html(s: &Summary) -> String {
     }
     h.push_str("</body></html>\n");
     h
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_registered_case_falls_in_its_group() {
+        assert_eq!(group_of("rising-bubble-0.11-coarse"), 0);
+        assert_eq!(group_of("dam-break-wet-wendland-c2"), 0);
+        assert_eq!(group_of("hysing-tc1-fine"), 1);
+        assert_eq!(group_of("hysing-tc1-medium-morris2000"), 2);
+        assert_eq!(group_of("laplace-drop-zhang2022-kernel-bonet-lok1999"), 2);
+        assert_eq!(group_of("hysing-tc1-convergence"), 3);
+        for d in crate::cases::derived() {
+            assert!(
+                group_of(d.name) == 3
+                    || d.name.ends_with("-sweep")
+                    || d.name.ends_with("-sweep-coarse"),
+                "{}",
+                d.name
+            );
+        }
+    }
 }

@@ -12,6 +12,7 @@
 //! (see [`sweep_a`], [`sweep_b`]).
 
 mod claims;
+mod eos_bound;
 mod summary;
 mod sweep;
 
@@ -68,8 +69,56 @@ pub fn name_b(ratio: f64, buoyancy: bool) -> &'static str {
     ))
 }
 
-/// The rising-bubble cases: every ratio without explicit buoyancy, and ratio 0.11 with it.
+/// Sound speed of the weakly compressible variants, m/s, in the liquid; both phases share
+/// its reference pressure p_r = ρ_f c0²/γ (so the gas's sound speed is c0 (ρ_f/ρ_g)^½). The
+/// rule, written in the case files: c0 ≥ 10 × the largest flow speed (the largest particle
+/// speed of any paper-parameter standard run is 4.5 m/s, bubble-pair-0.11) and p0 = 3.92 Pa
+/// above the capillary pressure σ/R = 1.44 Pa. The hydrostatic column then compresses the
+/// liquid by at most 3 % (γ = 7, 10 m of liquid: (1 + ρ g H / p_r)^(1/γ) = 1.029).
+pub const WC_SOUND_SPEED: f64 = 50.0;
+
+/// The density ratios with a weakly compressible variant: the ones the paper gives values
+/// for first (A3: 40.7 % at 0.11; B2 at 0.11). Each costs about three times its
+/// paper-parameter run (the time step follows the gas's sound speed).
+const WC_RATIO: f64 = 0.11;
+
+/// The overrides that make a case's weakly compressible variant ([`WC_SOUND_SPEED`]).
+fn weakly_compressible() -> Vec<(String, String)> {
+    let gamma = 7.0;
+    let p_r = 1.0 * WC_SOUND_SPEED * WC_SOUND_SPEED / gamma;
+    vec![set("phases[0].eos.p_r", p_r), set("phases[1].eos.p_r", p_r)]
+}
+
+/// The rising-bubble cases: every ratio without explicit buoyancy, and ratio 0.11 with it;
+/// each also at twice the particle spacing (`-coarse`); ratio 0.11 also weakly
+/// compressible (`-wc`).
 pub fn register() -> Vec<Registered> {
+    let mut out = Vec::new();
+    for r in paper_runs() {
+        let mut coarse = r.clone();
+        coarse.name = leak(format!("{}-coarse", r.name));
+        coarse.summary = leak(format!("{}; twice the particle spacing", r.summary));
+        coarse.profile = profile_coarse;
+        let wc = [name_a(WC_RATIO, false), name_b(WC_RATIO, false)];
+        let wc = wc.contains(&r.name).then(|| {
+            let mut wc = r.clone();
+            wc.name = leak(format!("{}-wc", r.name));
+            wc.summary = leak(format!(
+                "{}; weakly compressible (c0 = {WC_SOUND_SPEED} m/s)",
+                r.summary
+            ));
+            wc.variant.extend(weakly_compressible());
+            wc
+        });
+        out.push(r);
+        out.push(coarse);
+        out.extend(wc);
+    }
+    out
+}
+
+/// The paper-parameter runs of both cases at the profile's spacing.
+fn paper_runs() -> Vec<Registered> {
     let a = (
         "paper Sec. 4.1 case A: one bubble rising",
         "validation/cases/rising-bubble.toml",
@@ -123,11 +172,22 @@ pub fn register() -> Vec<Registered> {
 /// case B 29,472 + 2,528, the paper 29,346 + 2,166). A particle is lost once it passes the
 /// first layer of wall particles, Δx/2 beyond the wall face.
 fn profile(p: Profile) -> Vec<(String, String)> {
+    profile_at(p, 1.0)
+}
+
+/// [`profile`] at twice the particle spacing (the paper profile's fixed step doubled too).
+fn profile_coarse(p: Profile) -> Vec<(String, String)> {
+    profile_at(p, 2.0)
+}
+
+/// [`profile`] with the spacing multiplied by `scale`.
+fn profile_at(p: Profile, scale: f64) -> Vec<(String, String)> {
     let (dx, end) = match p {
         Profile::Quick => (0.2, 2.0),
         Profile::Standard => (0.1, 125.0),
         Profile::Paper => (0.025, 125.0),
     };
+    let dx = dx * scale;
     let mut v = vec![
         set("numerics.dx", dx),
         set("health.domain_margin", 0.5 * dx),
@@ -135,7 +195,10 @@ fn profile(p: Profile) -> Vec<(String, String)> {
         set("time.output_interval", 0.1),
     ];
     if p == Profile::Paper {
-        v.push(set("time.step", "{ mode = \"fixed\", dt = 5.0e-5 }"));
+        v.push(set(
+            "time.step",
+            format!("{{ mode = \"fixed\", dt = {:e} }}", 5.0e-5 * scale),
+        ));
     }
     v
 }
@@ -160,6 +223,8 @@ pub struct Rising {
     pair: Option<(u16, u16)>,
     finished: bool,
     merged_at: Option<f64>,
+    /// The hydrostatics of the case's EOS, when it starts from a hydrostatic column.
+    column: Option<eos_bound::Column>,
 }
 
 const PROBES: [&str; 7] = ["vy", "rho", "fs", "kappa", "power", "h", "y"];
@@ -208,6 +273,7 @@ impl Rising {
             pair,
             finished: false,
             merged_at: None,
+            column: eos_bound::Column::of(case, liquid as usize, gas as usize),
         }
     }
 
@@ -361,7 +427,26 @@ impl Observer for Rising {
             "peaks": m.peak,
             "drops": m.drop,
             "merged_at": m.merged_at,
+            "eos_density_drop": self.eos_drop(s, "gas"),
+            "eos_density_drop_lb": self.eos_drop(s, "lb"),
+            "eos_density_drop_ub": self.eos_drop(s, "ub"),
         })
+    }
+}
+
+impl Rising {
+    /// What the hydrostatics of the EOS give for the density drop of group `g` (its mean
+    /// height at its largest and at its final mean density, [`eos_bound::Column::drop`]);
+    /// NaN without a hydrostatic column or without the group.
+    fn eos_drop(&self, s: &Series, g: &str) -> f64 {
+        let (Some(col), Some(y), Some(rho)) = (
+            &self.column,
+            s.column(&format!("{g}_y")),
+            s.column(&format!("{g}_rho")),
+        ) else {
+            return f64::NAN;
+        };
+        col.expected_drop(&y, &rho)
     }
 }
 
