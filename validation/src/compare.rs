@@ -1,5 +1,6 @@
 //! `validation compare BASE NEW`: two result folders side by side: every check's change,
-//! the checks that flipped, status changes and the throughput ratio, as text and HTML.
+//! the checks that flipped, status changes and the throughput ratio, and each of the paper's
+//! claims ([`crate::claims`]) with the verdicts of its measures in both, as text and HTML.
 
 use crate::report::html::{esc, num, page_head, status_name};
 use crate::results::{read_results, write_atomic, CaseResult};
@@ -138,8 +139,65 @@ pub fn compare(
             );
         }
     }
+    html.push_str("</table></div>\n");
+    let (claims_text, claims_html) = claims(&base, &new);
+    text.push_str(&claims_text);
+    html.push_str(&claims_html);
     let _ = writeln!(text, "{flipped} checks flipped");
-    html.push_str("</table></div></body></html>\n");
+    html.push_str("</body></html>\n");
     write_atomic(out_html, html.as_bytes())?;
     Ok((text, flipped))
+}
+
+/// The paper's claims judged from both result sets: each claim's verdict in BASE and NEW and
+/// every measure whose verdict differs, as text and an HTML table (empty without claims).
+fn claims(base: &[CaseResult], new: &[CaseResult]) -> (String, String) {
+    let (cb, cn) = (crate::claims::table(base), crate::claims::table(new));
+    if cb.is_empty() && cn.is_empty() {
+        return (String::new(), String::new());
+    }
+    let mut text = String::new();
+    let mut html = String::from(
+        "<h2>The paper's claims</h2>\n<div class=\"scroll\"><table><tr><th>claim</th><th>measure</th><th>base</th><th>new</th></tr>\n",
+    );
+    let mut changed = 0usize;
+    for c in &cn {
+        let old = cb.iter().find(|x| x.code == c.code);
+        let before = old.map_or("absent", |o| o.verdict.as_str());
+        let _ = writeln!(text, "claim {}: {before} -> {}", c.code, c.verdict);
+        let _ = writeln!(
+            html,
+            "<tr><td><b>{0}</b></td><td></td><td class=\"{1}\">{1}</td><td class=\"{2}\">{2}</td></tr>",
+            esc(&c.code),
+            esc(before),
+            esc(&c.verdict)
+        );
+        for (k, m) in c.measures.iter().enumerate() {
+            let was = old
+                .and_then(|o| o.measures.get(k))
+                .filter(|o| o.check == m.check)
+                .map_or("absent", |o| o.verdict.as_str());
+            if was == m.verdict {
+                continue;
+            }
+            changed += 1;
+            let case = m.levels.first().map_or("", |l| l.case.as_str());
+            let _ = writeln!(
+                text,
+                "  CHANGED {} ({case}): {was} -> {}",
+                m.check, m.verdict
+            );
+            let _ = writeln!(
+                html,
+                "<tr><td></td><td>{0} ({1})</td><td class=\"{2}\">{2}</td><td class=\"{3}\">{3}</td></tr>",
+                esc(&m.check),
+                esc(case),
+                esc(was),
+                esc(&m.verdict)
+            );
+        }
+    }
+    let _ = writeln!(text, "{changed} claim measures changed verdict");
+    html.push_str("</table></div>\n");
+    (text, html)
 }

@@ -83,6 +83,54 @@ pub fn combine(members: &[CaseResult]) -> CaseResult {
     out
 }
 
+/// How many members the result `r` combines (1 when it is a single run): the length of the
+/// first check's spread.
+pub fn members_in(r: &CaseResult) -> usize {
+    r.checks
+        .iter()
+        .find_map(|k| k.ensemble.as_ref().map(|s| s.values.len()))
+        .unwrap_or(1)
+}
+
+/// The results of member `k` of each of `inputs` (ensembles written to `out`): member 0 is
+/// the combined result itself (its values are member 0's), the others are read from
+/// `OUT/<case>/ensemble/member-k/result.json`; none when one is missing or unreadable.
+pub fn member_results(
+    out: &std::path::Path,
+    inputs: &[CaseResult],
+    k: u64,
+) -> Option<Vec<CaseResult>> {
+    if k == 0 {
+        return Some(inputs.to_vec());
+    }
+    inputs
+        .iter()
+        .map(|r| {
+            let p = out.join(&r.case).join(member_dir(k)).join("result.json");
+            serde_json::from_str(&std::fs::read_to_string(p).ok()?).ok()
+        })
+        .collect()
+}
+
+/// A result derived from other results (a sweep, a convergence study) when its inputs ran
+/// as ensembles: `derive` applied to each member's inputs alike (member k of every input),
+/// then combined as an ensemble's members are ([`combine`]), so a derived check too passes
+/// or fails only where every member agrees. With single-run inputs, `derive` of them.
+pub fn derive_over_members(
+    out: &std::path::Path,
+    inputs: &[CaseResult],
+    derive: impl Fn(&[CaseResult]) -> CaseResult,
+) -> CaseResult {
+    let members = inputs.iter().map(members_in).min().unwrap_or(1) as u64;
+    let per_member: Option<Vec<CaseResult>> = (0..members)
+        .map(|k| member_results(out, inputs, k).map(|m| derive(&m)))
+        .collect();
+    match per_member {
+        Some(results) if results.len() > 1 => combine(&results),
+        _ => derive(inputs),
+    }
+}
+
 /// Gives `c` (member 0's check) the members' spread and their joint verdict.
 fn combine_check(c: &mut Check, members: &[CaseResult]) {
     let n = members.len();
@@ -120,8 +168,14 @@ fn combine_check(c: &mut Check, members: &[CaseResult]) {
         c.pass = passed == n;
     } else {
         c.pass = false;
+        let missing = n - passed - failed;
+        let absent = if missing > 0 {
+            format!(", {missing} without it (the run did not reach its end)")
+        } else {
+            String::new()
+        };
         c.inconclusive = Some(format!(
-            "the ensemble's members disagree: {passed} of {n} pass, values {} to {}",
+            "the ensemble's members disagree: {passed} of {n} pass{absent}, values {} to {}",
             crate::report::html::num(min),
             crate::report::html::num(max)
         ));
@@ -175,6 +229,45 @@ mod tests {
         assert!(!r.checks[2].failed());
         let only_disagreeing = combine(&[result(&[(0.9, true)]), result(&[(1.1, false)])]);
         assert_eq!(only_disagreeing.status, Status::Inconclusive);
+    }
+
+    /// A result derived from ensembles is derived from each member's inputs alike and its
+    /// checks combined: the derived check is inconclusive where the members' derived values
+    /// disagree, and a member whose input is missing makes it fall back to member 0 alone.
+    #[test]
+    fn a_derived_result_is_judged_by_every_member() {
+        let out = std::env::temp_dir().join(format!("ensemble-derive-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        // Input "c" ran as three members whose one check reads 0.5, 1.5, 0.7.
+        let members = [
+            result(&[(0.5, true)]),
+            result(&[(1.5, false)]),
+            result(&[(0.7, true)]),
+        ];
+        let combined = combine(&members);
+        for (k, m) in members.iter().enumerate().skip(1) {
+            let dir = out.join("c").join(member_dir(k as u64));
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(dir.join("result.json"), serde_json::to_string(m).unwrap()).unwrap();
+        }
+        assert_eq!(members_in(&combined), 3);
+        // The derived check: twice the input's value, passing below 2.
+        let derive = |inputs: &[CaseResult]| {
+            let v = 2.0 * inputs[0].checks[0].value;
+            result(&[(v, v < 2.0)])
+        };
+        let d = derive_over_members(&out, std::slice::from_ref(&combined), derive);
+        let k = &d.checks[0];
+        assert_eq!(k.verdict(), "inconclusive");
+        assert_eq!(k.ensemble.as_ref().unwrap().values, vec![1.0, 3.0, 1.4]);
+        // Without member 2's file the members cannot be paired: member 0 alone.
+        std::fs::remove_file(out.join("c").join(member_dir(2)).join("result.json")).unwrap();
+        let d = derive_over_members(&out, std::slice::from_ref(&combined), derive);
+        assert_eq!(
+            (d.checks[0].verdict(), d.checks[0].ensemble.is_none()),
+            ("pass", true)
+        );
+        let _ = std::fs::remove_dir_all(&out);
     }
 
     /// Member 0 is untouched; member k moves every particle by at most the amplitude, the

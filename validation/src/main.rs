@@ -402,7 +402,7 @@ fn derive_all(out: &Path) -> Vec<CaseResult> {
         if inputs.len() != d.inputs.len() {
             continue;
         }
-        let r = (d.derive)(d.name, &inputs);
+        let r = validation::ensemble::derive_over_members(out, &inputs, |m| (d.derive)(d.name, m));
         if let Ok(text) = serde_json::to_string_pretty(&r) {
             let _ = validation::results::write_atomic(
                 &out.join(d.name).join("result.json"),
