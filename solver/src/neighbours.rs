@@ -321,8 +321,6 @@ pub struct Csr {
     pub(crate) idx: Vec<u32>,
     /// One value per pair, or none.
     pub(crate) val: Vec<f64>,
-    /// Scratch of [`ChunkedLists::add_earlier`]: each particle's write position.
-    cursor: Vec<u32>,
 }
 
 impl Csr {
@@ -353,8 +351,6 @@ pub struct ChunkedLists {
     chunk: usize,
     later_only: bool,
     chunks: Vec<Csr>,
-    /// The chunks [`ChunkedLists::add_earlier`] builds into (swapped with `chunks`).
-    spare: Vec<Csr>,
     /// The periodic axes the lists were built with: a pair's separation is
     /// `periodic.image(x_i − x_j)`.
     periodic: Periodic,
@@ -367,7 +363,6 @@ impl Default for ChunkedLists {
             chunk: CHUNK,
             later_only: false,
             chunks: Vec::new(),
-            spare: Vec::new(),
             periodic: Periodic::none(),
         }
     }
@@ -406,30 +401,6 @@ impl ChunkedLists {
             c.clear();
         }
         chunks
-    }
-
-    /// Turns lists of the later neighbours (j > i, each in increasing order, as the chunks
-    /// of a symmetric pass hold them) into whole lists: each particle's earlier neighbours i
-    /// (in increasing order, with the value of the pair stored in i's list) followed by its
-    /// later ones, which is the order a scan of the candidate cells gives. The relation is
-    /// symmetric and so is the stored ∇W_ij/r_ij, so the lists equal those of a whole scan
-    /// bitwise, from half the candidate tests and kernel evaluations. Needs every earlier
-    /// neighbour of a particle to lie in its own chunk or the one before (the chunks of a
-    /// symmetric pass are at least the farthest reach long, [`crate::scatter`]). Buffers are
-    /// reused: no allocation after the first steps.
-    pub fn add_earlier(&mut self) {
-        let (n, chunk) = (self.n, self.chunk);
-        let nchunks = n.div_ceil(chunk);
-        if self.spare.len() < nchunks {
-            self.spare.resize_with(nchunks, Csr::default);
-        }
-        let later = &self.chunks[..nchunks];
-        self.spare[..nchunks]
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(c, out)| whole_chunk(later, chunk, n, c, out));
-        std::mem::swap(&mut self.chunks, &mut self.spare);
-        self.later_only = false;
     }
 
     /// The periodic axes the lists were built with ([`crate::periodic`]): every stage takes
@@ -491,68 +462,6 @@ impl ChunkedLists {
             2 * stored
         } else {
             stored
-        }
-    }
-}
-
-/// Chunk `c`'s whole lists (see [`ChunkedLists::add_earlier`]) into `out`, from the later
-/// lists of chunks `c − 1` and `c`.
-fn whole_chunk(later: &[Csr], chunk: usize, n: usize, c: usize, out: &mut Csr) {
-    let (lo, hi) = (c * chunk, ((c + 1) * chunk).min(n));
-    let m = hi - lo;
-    let own = &later[c];
-    let sources = c.saturating_sub(1)..=c;
-    // Counts: offsets[l + 1] = earlier + later neighbours of particle lo + l.
-    out.offsets.clear();
-    out.offsets.resize(m + 1, 0);
-    for s in sources.clone() {
-        let src = &later[s];
-        for &j in &src.idx {
-            let j = j as usize;
-            if (lo..hi).contains(&j) {
-                out.offsets[j - lo + 1] += 1;
-            }
-        }
-    }
-    for l in 0..m {
-        out.offsets[l + 1] += own.offsets[l + 1] - own.offsets[l];
-        out.offsets[l + 1] += out.offsets[l];
-    }
-    let total = out.offsets[m] as usize;
-    out.idx.clear();
-    out.idx.resize(total, 0);
-    let with_val = !own.val.is_empty() || (c > 0 && !later[c - 1].val.is_empty());
-    out.val.clear();
-    if with_val {
-        out.val.resize(total, 0.0);
-    }
-    out.cursor.clear();
-    out.cursor.extend_from_slice(&out.offsets[..m]);
-    // Earlier neighbours, in increasing order of the source particle.
-    for s in sources {
-        let src = &later[s];
-        for k in 0..src.offsets.len() - 1 {
-            let i = (s * chunk + k) as u32;
-            for e in src.offsets[k] as usize..src.offsets[k + 1] as usize {
-                let j = src.idx[e] as usize;
-                if (lo..hi).contains(&j) {
-                    let w = out.cursor[j - lo] as usize;
-                    out.idx[w] = i;
-                    if with_val {
-                        out.val[w] = src.val[e];
-                    }
-                    out.cursor[j - lo] += 1;
-                }
-            }
-        }
-    }
-    // Then each particle's own later neighbours.
-    for l in 0..m {
-        let r = own.offsets[l] as usize..own.offsets[l + 1] as usize;
-        let w = out.cursor[l] as usize;
-        out.idx[w..w + r.len()].copy_from_slice(&own.idx[r.clone()]);
-        if with_val {
-            out.val[w..w + r.len()].copy_from_slice(&own.val[r]);
         }
     }
 }
@@ -668,68 +577,8 @@ mod tests {
         Ok(())
     }
 
-    /// Later-only lists (j > i) in chunks at least the farthest reach long, with a value per
-    /// pair that is symmetric in (i, j), turned whole by `add_earlier`, equal the whole lists
-    /// (every neighbour in increasing order, the same values) exactly.
-    fn check_add_earlier(
-        points: &[(f64, f64, f64)],
-        extra_chunk: usize,
-    ) -> Result<(), TestCaseError> {
-        let pos0: Vec<V2> = points.iter().map(|&(x, y, _)| V2::new(x, y)).collect();
-        let h0: Vec<f64> = points.iter().map(|&(_, _, h)| h).collect();
-        let hmax = h0.iter().cloned().fold(0.0, f64::max);
-        let mut grid = CellGrid::new(V2::new(0.0, 0.0), V2::new(1.0, 2.0), 2.0 * hmax);
-        let (mut keys, mut perm) = (Vec::new(), Vec::new());
-        grid.sort(&pos0, &mut keys, &mut perm);
-        let pos: Vec<V2> = perm.iter().map(|&k| pos0[k as usize]).collect();
-        let h: Vec<f64> = perm.iter().map(|&k| h0[k as usize]).collect();
-        let whole = brute_force(&pos, &h);
-        let n = pos.len();
-        let value = |i: usize, j: usize| ((i.min(j) * 7919 + i.max(j)) as f64).sqrt();
-        let reach = (0..n)
-            .map(|i| {
-                whole[i]
-                    .iter()
-                    .map(|&j| j as usize)
-                    .max()
-                    .unwrap_or(i)
-                    .saturating_sub(i)
-            })
-            .max()
-            .unwrap_or(0);
-        let chunk = reach + 1 + extra_chunk;
-        let mut lists = ChunkedLists::default();
-        for (c, csr) in lists.chunks_for(n, chunk, false).iter_mut().enumerate() {
-            for i in c * chunk..((c + 1) * chunk).min(n) {
-                for &j in whole[i].iter().filter(|&&j| j as usize > i) {
-                    csr.idx.push(j);
-                    csr.val.push(value(i, j as usize));
-                }
-                csr.end_particle();
-            }
-        }
-        lists.add_earlier();
-        prop_assert!(!lists.later_only());
-        for i in 0..n {
-            let (idx, val) = lists.get_with(i);
-            prop_assert_eq!(idx, &whole[i][..], "particle {}", i);
-            for (&j, &v) in idx.iter().zip(val) {
-                prop_assert_eq!(v.to_bits(), value(i, j as usize).to_bits());
-            }
-        }
-        Ok(())
-    }
-
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
-        #[test]
-        fn earlier_neighbours_mirrored_from_later_lists_equal_whole_lists(
-            pts in prop::collection::vec((0.0f64..1.0, 0.0f64..2.0, 0.01f64..0.12), 1..300),
-            extra in 0usize..50,
-        ) {
-            check_add_earlier(&pts, extra)?;
-        }
-
         #[test]
         fn periodic_grid_equals_brute_force_minimum_image(
             pts in prop::collection::vec((0.0f64..1.0, 0.0f64..2.0, 0.01f64..0.12), 1..300),

@@ -76,10 +76,10 @@ fn pair_grad_factor<K: Kernel>(r: f64, si: &crate::kernel::Scale, hj: f64) -> f6
 /// fluid part of the strain rate summed in the same pass into `strain_sums`, each pair once
 /// ([`crate::scatter`]: Σ_j V_j (v_j − v_i) ⊗ ∇W_ij for i and Σ V_i (v_j − v_i) ⊗ ∇W_ij for
 /// j); the strain-rate stage adds the walls' part once the ghost velocities are known.
-/// The pass tests only the later candidates j > i. Without surface tension every pass over
-/// fluid pairs is symmetric and the lists stay as they are, the later neighbours only; with
-/// it the surface models need whole lists, and each particle's earlier neighbours are then
-/// mirrored in from the lists of the particles before it ([`ChunkedLists::add_earlier`]).
+/// Without surface tension every pass over fluid pairs is symmetric and the lists hold only
+/// the later neighbours j > i (half the candidates tested); with it the surface models need
+/// whole lists, and the earlier neighbours are listed too (without adding to the strain
+/// rate: their pairs add when the earlier particle is passed).
 pub fn fluid_lists<K: Kernel>(
     s: &Settings,
     fluid: &Fluid,
@@ -105,11 +105,9 @@ pub fn fluid_lists<K: Kernel>(
         let s2 = 4.0 * hi * hi;
         // Σ_j V_j (v_j − v_i) ⊗ ∇W_ij as [xx, xy, yx, yy]; Eq. 5 is formed from it later.
         let (mut axx, mut axy, mut ayx, mut ayy) = (0.0, 0.0, 0.0, 0.0);
-        // Only the later neighbours j > i are scanned: the earlier ones are the mirror of
-        // earlier particles' lists ([`ChunkedLists::add_earlier`]). `$periodic` is a
-        // literal, so the loop without periodic sides has no image step.
+        // `$periodic` is a literal, so the loop without periodic sides has no image step.
         macro_rules! scan {
-            ($range:expr, $periodic:literal) => {
+            ($range:expr, $later:literal, $periodic:literal) => {
                 for j in $range {
                     let rij = if $periodic {
                         per.image(xi - pos[j])
@@ -133,7 +131,7 @@ pub fn fluid_lists<K: Kernel>(
                     };
                     csr.idx.push(j as u32);
                     csr.val.push(fw);
-                    if with_strain {
+                    if $later && with_strain {
                         let (gx, gy) = (rij.x * fw, rij.y * fw);
                         let (ux, uy) = (vel[j].x - vi.x, vel[j].y - vi.y);
                         let t = [ux * gx, ux * gy, uy * gx, uy * gy];
@@ -154,19 +152,23 @@ pub fn fluid_lists<K: Kernel>(
             // Up to nine ranges in increasing order, wrapped round the periodic axes.
             let (ranges, k) = grid.periodic_ranges(xi);
             for &(a, b) in &ranges[..k] {
-                scan!(a.max(i + 1)..b, true);
+                if !later_only {
+                    scan!(a..b.min(i), false, true);
+                }
+                scan!(a.max(i + 1)..b, true, true);
             }
         } else {
-            let [_, own, above] = grid.candidate_ranges(xi);
-            scan!(i + 1..own.1, false);
-            scan!(above.0..above.1, false);
+            let [below, own, above] = grid.candidate_ranges(xi);
+            if !later_only {
+                scan!(below.0..below.1, false, false);
+                scan!(own.0..i, false, false);
+            }
+            scan!(i + 1..own.1, true, false);
+            scan!(above.0..above.1, true, false);
         }
         csr.end_particle();
         [axx, axy, ayx, ayy]
     });
-    if !later_only {
-        nb.fluid.add_earlier();
-    }
 }
 
 /// The fluid-wall and wall-fluid lists (|x_i − x_w| ≤ 2 h_i, with the fluid particle's h).
