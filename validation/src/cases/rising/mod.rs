@@ -45,7 +45,11 @@ const TOP_GAP: f64 = 0.25;
 /// The bubble's diameter in both cases, m (paper Table 3).
 const DIAMETER: f64 = 1.0;
 /// Checks of case A that do not need the bubble to be one body.
-const LIQUID_OR_RUN_CHECKS: [&str; 2] = ["reached_top", "A3:fluid_density_change"];
+const LIQUID_OR_RUN_CHECKS: [&str; 3] = ["reached_top", "A3:fluid_density_change", "mach_number"];
+
+/// The largest flow speed a weakly compressible run may reach, as a share of the liquid's
+/// reference sound speed (c0 ≥ 10 × the largest flow speed: Monaghan 1994).
+const WEAKLY_COMPRESSIBLE_MACH: f64 = 0.1;
 /// Width of the centred moving average taken before reading a peak velocity, s.
 const SMOOTH: f64 = 1.0;
 
@@ -225,6 +229,8 @@ pub struct Rising {
     merged_at: Option<f64>,
     /// The hydrostatics of the case's EOS, when it starts from a hydrostatic column.
     column: Option<eos_bound::Column>,
+    /// The liquid's reference sound speed (γ p_r/ρ0)^½, m/s.
+    c0: f64,
 }
 
 const PROBES: [&str; 7] = ["vy", "rho", "fs", "kappa", "power", "h", "y"];
@@ -274,6 +280,10 @@ impl Rising {
             finished: false,
             merged_at: None,
             column: eos_bound::Column::of(case, liquid as usize, gas as usize),
+            c0: {
+                let p = &case.phases[liquid as usize];
+                (p.eos.gamma * p.eos.p_r / p.rho0).sqrt()
+            },
         }
     }
 
@@ -290,7 +300,17 @@ impl Observer for Rising {
                 c.push(format!("{}_{p}", g.name));
             }
         }
-        c.extend(["gas_x", "gas_top", "circularity", "gas_area", "integrity"].map(String::from));
+        c.extend(
+            [
+                "gas_x",
+                "gas_top",
+                "circularity",
+                "gas_area",
+                "integrity",
+                "max_speed",
+            ]
+            .map(String::from),
+        );
         if self.pair.is_some() {
             c.extend(["pair_gap", "merged"].map(String::from));
         }
@@ -334,7 +354,15 @@ impl Observer for Rising {
         let g = body(sim, self.gas);
         let shape = body_shape(sim, self.gas);
         let (c, top, area) = (g.centre, g.top, g.area);
-        row.extend([c.x, top, shape.outline.circularity, area, shape.integrity]);
+        let max_speed = f.vel.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        row.extend([
+            c.x,
+            top,
+            shape.outline.circularity,
+            area,
+            shape.integrity,
+            max_speed,
+        ]);
         if top >= self.lid - TOP_GAP {
             self.finished = true;
         }
@@ -389,6 +417,7 @@ impl Observer for Rising {
     fn checks(&self, s: &Series) -> Vec<Check> {
         let m = summarise(s, self.lid, self.pair.is_some(), self.merged_at);
         let mut checks = claims::checks(&m, self.lid, self.ratio, self.pair.is_some());
+        checks.push(self.mach_check(s));
         if self.pair.is_none() {
             // The claims on the bubble need one bubble: judged only while it stayed one
             // body until it was within two diameters of the lid.
@@ -435,6 +464,36 @@ impl Observer for Rising {
 }
 
 impl Rising {
+    /// Whether the run stayed weakly compressible: the largest particle speed sampled over
+    /// the run against the liquid's reference sound speed.
+    fn mach_check(&self, s: &Series) -> Check {
+        let col = s.column("max_speed").unwrap_or_default();
+        let (k, vmax) = col
+            .iter()
+            .copied()
+            .enumerate()
+            .fold((0, f64::NAN), |best, (k, v)| {
+                if best.1.is_nan() || v > best.1 {
+                    (k, v)
+                } else {
+                    best
+                }
+            });
+        Check::from(CheckSpec {
+            id: "mach_number".into(),
+            metric: format!(
+                "largest particle speed over the run / the liquid's reference sound speed c0 = {:.3} m/s",
+                self.c0
+            ),
+            at: s.column("t").and_then(|t| t.get(k).copied()),
+            value: vmax / self.c0,
+            expect: Expect::at_most(WEAKLY_COMPRESSIBLE_MACH, 0.0),
+            unit: "-".into(),
+            source: "weakly compressible SPH: c0 ≥ 10 × the largest flow speed keeps density variations near 1 % (Monaghan 1994)".into(),
+            basis: "the rule the weakly compressible variants are built to; not a claim of the paper, which states p_r = 1 Pa".into(),
+        })
+    }
+
     /// What the hydrostatics of the EOS give for the density drop of group `g` (its mean
     /// height at its largest and at its final mean density, [`eos_bound::Column::drop`]);
     /// NaN without a hydrostatic column or without the group.
