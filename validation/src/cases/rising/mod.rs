@@ -86,7 +86,10 @@ pub const WC_SOUND_SPEED: f64 = 50.0;
 /// paper-parameter run (the time step follows the gas's sound speed).
 const WC_RATIO: f64 = 0.11;
 
-/// The overrides that make a case's weakly compressible variant ([`WC_SOUND_SPEED`]).
+/// The overrides that make a case's weakly compressible variant ([`WC_SOUND_SPEED`]), for
+/// the liquid of both case files (ρ_f = 1 kg/m³, γ = 7; the registry test
+/// `a_coarse_level_has_twice_the_spacing_and_the_variant_its_sound_speed` reads c0 back
+/// from the loaded case).
 fn weakly_compressible() -> Vec<(String, String)> {
     let gamma = 7.0;
     let p_r = 1.0 * WC_SOUND_SPEED * WC_SOUND_SPEED / gamma;
