@@ -376,7 +376,7 @@ fn expected(k: &Check) -> String {
 
 /// A measure, judged from the results.
 fn measure_row(results: &[CaseResult], ms: &Measure) -> MeasureRow {
-    let coarse = format!("{}-coarse", ms.case);
+    let coarse = crate::cases::rising::coarse_name(ms.case);
     let levels: Vec<Reading> = [ms.case, coarse.as_str()]
         .iter()
         .filter_map(|c| reading(results, c, ms.check, ms.eos))

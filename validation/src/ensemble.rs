@@ -83,13 +83,14 @@ pub fn combine(members: &[CaseResult]) -> CaseResult {
     out
 }
 
-/// How many members the result `r` combines (1 when it is a single run): the length of the
-/// first check's spread.
+/// How many members the result `r` combines: the `ensemble.members` that [`combine`] writes
+/// into its `extra`, 1 for a single run.
 pub fn members_in(r: &CaseResult) -> usize {
-    r.checks
-        .iter()
-        .find_map(|k| k.ensemble.as_ref().map(|s| s.values.len()))
-        .unwrap_or(1)
+    r.extra
+        .get("ensemble")
+        .and_then(|e| e.get("members"))
+        .and_then(|m| m.as_u64())
+        .map_or(1, |m| m as usize)
 }
 
 /// The results of member `k` of each of `inputs` (ensembles written to `out`): member 0 is

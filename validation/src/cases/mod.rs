@@ -405,7 +405,7 @@ pub fn derived() -> Vec<Derived> {
             summary: "the case-A sweep at twice the particle spacing",
             inputs: rising::RATIOS_A
                 .iter()
-                .map(|&r| leak(format!("{}-coarse", rising::name_a(r, false))))
+                .map(|&r| leak(rising::coarse_name(rising::name_a(r, false))))
                 .collect(),
             derive: rising::sweep_a,
         },
@@ -414,7 +414,7 @@ pub fn derived() -> Vec<Derived> {
             summary: "the case-B sweep at twice the particle spacing",
             inputs: rising::RATIOS_B
                 .iter()
-                .map(|&r| leak(format!("{}-coarse", rising::name_b(r, false))))
+                .map(|&r| leak(rising::coarse_name(rising::name_b(r, false))))
                 .collect(),
             derive: rising::sweep_b,
         },
@@ -428,11 +428,11 @@ pub fn derived() -> Vec<Derived> {
 /// have flipped with round-off at this resolution), one otherwise (the weakly compressible
 /// variants too: each costs about three of their paper-parameter runs).
 pub fn default_members(name: &str, profile: Profile) -> u64 {
-    static RISING: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
-    let rising = RISING
-        .get_or_init(|| rising::register().iter().map(|r| r.name).collect())
+    static PAPER_RUNS: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
+    let paper_run = PAPER_RUNS
+        .get_or_init(rising::paper_run_names)
         .contains(&name);
-    if rising && !name.ends_with("-wc") && profile == Profile::Standard {
+    if paper_run && profile == Profile::Standard {
         3
     } else {
         1

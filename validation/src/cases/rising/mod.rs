@@ -103,7 +103,7 @@ pub fn register() -> Vec<Registered> {
     let mut out = Vec::new();
     for r in paper_runs() {
         let mut coarse = r.clone();
-        coarse.name = leak(format!("{}-coarse", r.name));
+        coarse.name = leak(coarse_name(r.name));
         coarse.summary = leak(format!("{}; twice the particle spacing", r.summary));
         coarse.profile = profile_coarse;
         let wc = [name_a(WC_RATIO, false), name_b(WC_RATIO, false)];
@@ -122,6 +122,20 @@ pub fn register() -> Vec<Registered> {
         out.extend(wc);
     }
     out
+}
+
+/// The name of a run's (or a sweep's) level at twice the particle spacing.
+pub fn coarse_name(name: &str) -> String {
+    format!("{name}-coarse")
+}
+
+/// The names of the paper-parameter runs of both cases and of their coarser levels (the runs
+/// the standard profile runs as ensembles, [`crate::cases::default_members`]).
+pub fn paper_run_names() -> Vec<&'static str> {
+    paper_runs()
+        .iter()
+        .flat_map(|r| [r.name, leak(coarse_name(r.name))])
+        .collect()
 }
 
 /// The paper-parameter runs of both cases at the profile's spacing.
