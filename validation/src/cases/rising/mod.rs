@@ -75,10 +75,10 @@ pub fn name_b(ratio: f64, buoyancy: bool) -> &'static str {
 
 /// Sound speed of the weakly compressible variants, m/s, in the liquid; both phases share
 /// its reference pressure p_r = ρ_f c0²/γ (so the gas's sound speed is c0 (ρ_f/ρ_g)^½). The
-/// rule, written in the case files: c0 ≥ 10 × the largest flow speed (the largest particle
-/// speed of any paper-parameter standard run is 4.5 m/s, bubble-pair-0.11) and p0 = 3.92 Pa
-/// above the capillary pressure σ/R = 1.44 Pa. The hydrostatic column then compresses the
-/// liquid by at most 3 % (γ = 7, 10 m of liquid: (1 + ρ g H / p_r)^(1/γ) = 1.029).
+/// rule, written in the case files: c0 ≥ 10 × the largest flow speed of the run (its
+/// `mach_number` check) and p0 = 3.92 Pa above the capillary pressure σ/R = 1.44 Pa. The hydrostatic column then compresses the
+/// liquid at the floor by 2.9 % in case A's 8 m bed and 3.6 % in case B's 10 m bed (the
+/// exact column, [`solver::eos::Tait::hydrostatic_pressure`]), instead of about 100 %.
 pub const WC_SOUND_SPEED: f64 = 50.0;
 
 /// The density ratios with a weakly compressible variant: the ones the paper gives values
