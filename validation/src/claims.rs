@@ -9,6 +9,7 @@
 //! paper-parameter run did not reach its end. A claim's verdict is the worst of its measures'
 //! (fail, then inconclusive, then unresolved, then pass).
 
+use crate::report::html::short;
 use crate::results::{CaseResult, Check, Status};
 use serde::{Deserialize, Serialize};
 
@@ -298,16 +299,6 @@ fn at(dx: f64, coarse: bool) -> String {
         (true, _) => format!("at Δx = {} m", short(dx)),
         (false, false) => "over the runs".to_string(),
         (false, true) => "over the coarser runs".to_string(),
-    }
-}
-
-/// A spacing as short text: four significant digits, trailing zeros dropped.
-pub fn short(v: f64) -> String {
-    let t = crate::report::html::num(v);
-    if t.contains('.') && !t.contains('e') {
-        t.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        t
     }
 }
 

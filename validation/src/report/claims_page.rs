@@ -2,7 +2,7 @@
 //! and value, each measure's value at every resolution, the ensemble's spread, the weakly
 //! compressible variant's value, the EOS figure, the verdict and its reason.
 
-use super::html::{esc, num, page_head};
+use super::html::{esc, num, page_head, short};
 use crate::claims::{ClaimRow, Reading};
 use std::fmt::Write;
 
@@ -21,7 +21,7 @@ fn reading_cell(r: &Reading) -> String {
     };
     let class = r.verdict.split(' ').next().unwrap_or("");
     let dx = if r.dx > 0.0 {
-        format!("<br><small>Δx = {} m</small>", crate::claims::short(r.dx))
+        format!("<br><small>Δx = {} m</small>", short(r.dx))
     } else {
         String::new()
     };

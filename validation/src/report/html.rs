@@ -67,6 +67,16 @@ pub fn num(v: f64) -> String {
     }
 }
 
+/// A number as short text: [`num`] with trailing zeros dropped (0.1, not 0.1000).
+pub fn short(v: f64) -> String {
+    let t = num(v);
+    if t.contains('.') && !t.contains('e') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    }
+}
+
 /// The divergence or error of a case, as HTML paragraphs (empty when it ran through).
 pub fn outcome_html(c: &CaseResult) -> String {
     let mut h = String::new();
