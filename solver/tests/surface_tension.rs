@@ -390,3 +390,51 @@ fn the_mass_split_gives_both_sides_the_same_acceleration() {
         "{mass_force} vs {volume_force}"
     );
 }
+
+/// Σ_i m_i a_i · (c − x_i)/|c − x_i| over both phases, over 2πσ: the inward force of the
+/// surface tension per unit angle, 1 when the force integrates to σκ per unit length.
+fn inward_force_over_laplace(sim: &Simulation) -> f64 {
+    let f = &sim.fluid;
+    let c = V2::new(0.5, 0.5);
+    let inward: f64 = (0..f.len())
+        .map(|i| (f.mass[i] * sim.surface.accel[i]).dot(&(c - f.pos[i]).normalize()))
+        .sum();
+    inward / (2.0 * std::f64::consts::PI)
+}
+
+#[test]
+fn the_circle_fit_gives_lattice_drops_the_laplace_force() {
+    let (mut worst_circle, mut worst_quadratic) = (0.0f64, 0.0f64);
+    for (radius, dx) in [(0.15, 0.012), (0.25, 0.02), (0.25, 0.01), (0.35, 0.028)] {
+        let circle = Simulation::new(&drop_case(radius, dx, true, "curve = \"circle\"")).unwrap();
+        let quadratic = Simulation::new(&drop_case(radius, dx, true, "")).unwrap();
+        let (c, q) = (
+            inward_force_over_laplace(&circle),
+            inward_force_over_laplace(&quadratic),
+        );
+        println!("R/Δx = {:.1}: circle {c:.4}, quadratic {q:.4}", radius / dx);
+        worst_circle = worst_circle.max((c - 1.0).abs());
+        worst_quadratic = worst_quadratic.max((q - 1.0).abs());
+    }
+    assert!(worst_circle < 0.01, "circle off by {worst_circle}");
+    // The quadratic reads the arc's curvature high (its s⁴ term): more than twice the error.
+    assert!(
+        worst_quadratic > 2.0 * worst_circle,
+        "quadratic {worst_quadratic} against circle {worst_circle}"
+    );
+}
+
+#[test]
+fn the_fit_through_every_phase_reads_both_sides_alike() {
+    // Through both bands the curve follows the interface itself, so the drop's and the
+    // outer band's mean curvatures agree more closely than through each band alone.
+    let gap = |extra: &str| {
+        let sim = Simulation::new(&drop_case(0.25, 0.02, true, extra)).unwrap();
+        let (k0, _, _, _) = drop_stats(&sim, 0);
+        let (k1, _, _, _) = drop_stats(&sim, 1);
+        (k0 - k1).abs() * 0.25
+    };
+    let (own, all) = (gap(""), gap("fit_points = \"all_phases\""));
+    println!("|κ_drop − κ_outer| R: own phase {own:.4}, all phases {all:.4}");
+    assert!(all < 0.5 * own, "all phases {all} against own phase {own}");
+}

@@ -2,7 +2,7 @@
 //! neighbours (Eqs. 12-13, 16), its curvature and normal, the orientation (Eqs. 14-15), the
 //! band thickness and the force per unit mass (Eq. 7 normalised, see the module doc).
 
-use super::{weight, Inputs, Magnitude, NormalSign, Params, Scratch, Split};
+use super::{weight, Curve, FitPoints, Inputs, Magnitude, NormalSign, Params, Scratch, Split};
 use crate::neighbours::CellGrid;
 use crate::particles::{Fluid, V2};
 use crate::periodic::Periodic;
@@ -81,6 +81,7 @@ pub fn fit(params: &Params, inp: &Inputs, scratch: &Scratch, state: &mut Surface
         grid: &scratch.grid,
         sorted: &scratch.sorted,
         periodic: inp.fluid_lists.periodic(),
+        all_phases: params.fit_points == FitPoints::AllPhases,
     };
     state
         .kappa
@@ -116,21 +117,24 @@ struct Members<'a> {
     grid: &'a CellGrid,
     periodic: Periodic,
     sorted: &'a [u32],
+    /// Whether the fit goes through the other phases' interface particles too.
+    all_phases: bool,
 }
 
 impl Members<'_> {
-    /// Calls `f(j, x_j − x_i)` for the same-phase interface particles j ≠ i within `rfit`
-    /// of i, without collecting them (a step allocates nothing).
-    fn visit(&self, i: usize, rfit: f64, f: &mut dyn FnMut(usize, V2)) {
+    /// Calls `f(j, x_j − x_i, same phase)` for the interface particles j ≠ i within `rfit`
+    /// of i that the fit goes through, without collecting them (a step allocates nothing).
+    fn visit(&self, i: usize, rfit: f64, f: &mut dyn FnMut(usize, V2, bool)) {
         let Fluid { pos, phase, .. } = self.fluid;
-        let (xi, phi, per) = (pos[i], phase[i], self.periodic);
+        let (xi, phi, per, all) = (pos[i], phase[i], self.periodic, self.all_phases);
         self.grid.for_each_candidate_range(xi, |range| {
             for k in range {
                 let j = self.sorted[k] as usize;
-                if j != i && phase[j] == phi {
+                let same = phase[j] == phi;
+                if j != i && (same || all) {
                     let d = per.image(pos[j] - xi);
                     if d.norm_squared() < rfit * rfit {
-                        f(j, d);
+                        f(j, d, same);
                     }
                 }
             }
@@ -158,13 +162,13 @@ fn fit_one(
     let Fluid { rho, h, .. } = members.fluid;
     let hi = h[i];
     let rfit = params.fit_radius * hi;
-    let visit = |f: &mut dyn FnMut(usize, V2)| members.visit(i, rfit, f);
+    let visit = |f: &mut dyn FnMut(usize, V2, bool)| members.visit(i, rfit, f);
     // The fit weight (1 − (r/r_fit)²)².
     let w_fit = |d: V2| weight(d.norm() / rfit);
     let mut count = 1usize;
     // Principal direction of the points around i (i included), weighted.
     let (mut sw, mut c) = (1.0, V2::zeros());
-    visit(&mut |_, d| {
+    visit(&mut |_, d, _| {
         let w = w_fit(d);
         sw += w;
         c += w * d;
@@ -175,7 +179,7 @@ fn fit_one(
     }
     let c = c / sw;
     let (mut cxx, mut cxy, mut cyy) = (c.x * c.x, c.x * c.y, c.y * c.y);
-    visit(&mut |_, d| {
+    visit(&mut |_, d, _| {
         let w = w_fit(d);
         let e = d - c;
         cxx += w * e.x * e.x;
@@ -185,12 +189,13 @@ fn fit_one(
     let theta = 0.5 * (2.0 * cxy).atan2(cxx - cyy);
     let t = V2::new(theta.cos(), theta.sin());
     let n0 = V2::new(-t.y, t.x);
-    // Weighted least squares y = a0 + a1 s + a2 s² (normal equations, 3x3), and the band
-    // thickness from a strip of half-length 2h along the tangent.
+    // Weighted least squares y = a0 + a1 s + a2 q, q = s² (quadratic) or s² + y² (circle)
+    // (normal equations, 3x3), and the band thickness from a strip of half-length 2h along
+    // the tangent.
     let mut m = [[0.0f64; 3]; 3];
     let mut b = [0.0f64; 3];
     let mut add = |s: f64, y: f64, w: f64| {
-        let p3 = [1.0, s, s * s];
+        let p3 = basis(params.curve, s, y);
         for r in 0..3 {
             for q in 0..3 {
                 m[r][q] += w * p3[r] * p3[q];
@@ -201,10 +206,10 @@ fn fit_one(
     add(0.0, 0.0, 1.0);
     let strip = 2.0 * hi;
     let mut ell = vol[i] * weight(0.0);
-    visit(&mut |j, d| {
+    visit(&mut |j, d, same| {
         let (s, y) = (d.dot(&t), d.dot(&n0));
         add(s, y, w_fit(d));
-        if y.abs() < strip {
+        if same && y.abs() < strip {
             ell += vol[j] * weight(s / strip);
         }
     });
@@ -213,7 +218,7 @@ fn fit_one(
     let a = solve3(m, b, hi)?;
     let (a1, a2) = (a[1], a[2]);
     let g = (1.0 + a1 * a1).sqrt();
-    let k = 2.0 * a2.abs() / (g * g * g);
+    let k = curvature(params.curve, a)?;
     let nl = (-a1 * t + n0) / g; // unit normal on the +y side
     let mut nn = if a2 >= 0.0 { nl } else { -nl };
     if params.normal_sign == NormalSign::DensityGradient && light.dot(&nn) < 0.0 {
@@ -236,6 +241,29 @@ fn fit_one(
             Magnitude::Literal => 2.0 * sigma * k * nn,
         },
     })
+}
+
+/// The fit's basis at a point (s, y) of the local frame: y = a0 + a1 s + a2 q with q = s²
+/// (quadratic) or s² + y² (circle).
+#[inline(always)]
+fn basis(curve: Curve, s: f64, y: f64) -> [f64; 3] {
+    match curve {
+        Curve::Quadratic => [1.0, s, s * s],
+        Curve::Circle => [1.0, s, s.mul_add(s, y * y)],
+    }
+}
+
+/// The curvature at s = 0 of the fitted curve with coefficients `a`: 2|a2|/(1 + a1²)^(3/2)
+/// (quadratic) or 2|a2|/(1 + a1² − 4 a0 a2)^½ (circle; None when no real circle).
+fn curvature(curve: Curve, a: [f64; 3]) -> Option<f64> {
+    let g = (1.0 + a[1] * a[1]).sqrt();
+    match curve {
+        Curve::Quadratic => Some(2.0 * a[2].abs() / (g * g * g)),
+        Curve::Circle => {
+            let r2 = g * g - 4.0 * a[0] * a[2];
+            (r2 > 0.0).then(|| 2.0 * a[2].abs() / r2.sqrt())
+        }
+    }
 }
 
 /// Solves the 3x3 system by Cramer's rule; None when it is singular relative to its scale
@@ -275,6 +303,65 @@ fn solve3(m: [[f64; 3]; 3], b: [f64; 3], h: f64) -> Option<[f64; 3]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Fits points of an arc of radius `r` spanning ±`half` (angle), weighted like the model
+    /// (weights (1 − (d/L)²)² with L the span's chord half-length), and returns κ r.
+    fn arc_kappa_r(curve: Curve, r: f64, half: f64, n: usize) -> f64 {
+        let l = r * half.sin() * 1.0001;
+        let mut m = [[0.0; 3]; 3];
+        let mut b = [0.0; 3];
+        for k in 0..=2 * n {
+            let th = -half + half * k as f64 / n as f64;
+            // The arc through the origin, centre at (0, r): y towards the centre.
+            let (s, y) = (r * th.sin(), r * (1.0 - th.cos()));
+            let w = weight((s * s + y * y).sqrt() / l);
+            let p = basis(curve, s, y);
+            for i in 0..3 {
+                for j in 0..3 {
+                    m[i][j] += w * p[i] * p[j];
+                }
+                b[i] += w * p[i] * y;
+            }
+        }
+        curvature(curve, solve3(m, b, 0.1 * l).unwrap()).unwrap() * r
+    }
+
+    #[test]
+    fn the_circle_fit_is_exact_on_an_arc_and_the_quadratic_reads_high() {
+        // A span of ±L = ±0.52 R: the 5h stencil at R/Δx = 12.5, h = 1.3 Δx.
+        let half = (0.52f64).asin();
+        let circle = arc_kappa_r(Curve::Circle, 0.25, half, 12);
+        let quadratic = arc_kappa_r(Curve::Quadratic, 0.25, half, 12);
+        assert!((circle - 1.0).abs() < 1e-9, "circle κR = {circle}");
+        // The quadratic's bias is of order (L/R)²/7 (module doc): 0.52²/7 = 3.9 %.
+        assert!(
+            quadratic > 1.02 && quadratic < 1.06,
+            "quadratic κR = {quadratic}"
+        );
+        // On a narrower span the bias falls as (L/R)².
+        let narrow = arc_kappa_r(Curve::Quadratic, 0.25, (0.26f64).asin(), 12);
+        let ratio = (narrow - 1.0) / (quadratic - 1.0);
+        assert!(ratio > 0.2 && ratio < 0.3, "bias ratio {ratio}");
+    }
+
+    #[test]
+    fn the_circle_fit_of_a_straight_line_has_no_curvature() {
+        let mut m = [[0.0; 3]; 3];
+        let mut b = [0.0; 3];
+        for k in -6..=6 {
+            let s = 0.01 * k as f64;
+            let y = 0.002 + 0.3 * s;
+            let p = basis(Curve::Circle, s, y);
+            for i in 0..3 {
+                for j in 0..3 {
+                    m[i][j] += p[i] * p[j];
+                }
+                b[i] += p[i] * y;
+            }
+        }
+        let k = curvature(Curve::Circle, solve3(m, b, 0.013).unwrap()).unwrap();
+        assert!(k.abs() < 1e-8, "κ = {k}");
+    }
 
     #[test]
     fn solve3_recovers_a_parabola() {

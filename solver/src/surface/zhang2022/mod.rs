@@ -7,10 +7,12 @@
 //!    ∇·r = −Σ_j V_j r_ij·∇_iW_ij falls below `free_surface_threshold` times the value of a
 //!    full lattice (the void is then the other side).
 //! 2. **Local curve (Eqs. 12-13, 16).** Through i and its interface neighbours of the same
-//!    phase (within its support), a weighted least-squares quadratic y = a0 + a1 s + a2 s² in
-//!    a local frame (s along the principal direction of the points, y across it; weights
-//!    (1 − (r/2h)²)²). At the particle: tangent ∝ (1, a1), curvature κ = 2|a2|/(1 + a1²)^(3/2),
-//!    normal along d²g/ds², i.e. towards the centre of curvature. Fewer than
+//!    phase (`fit_points = "all_phases"`: of every phase) within r_fit = `fit_radius`·h_i, a
+//!    weighted least-squares quadratic y = a0 + a1 s + a2 s² in a local frame (s along the
+//!    principal direction of the points, y across it; weights (1 − (r/r_fit)²)²). At the
+//!    particle: tangent ∝ (1, a1), curvature κ = 2|a2|/(1 + a1²)^(3/2), normal along
+//!    d²g/ds², i.e. towards the centre of curvature. `curve = "circle"` fits a circle
+//!    instead ([`Curve`]). Fewer than
 //!    `min_fit_points` points, or a degenerate fit: flag [`Interface::NoFit`], no force.
 //! 3. **Orientation (Eqs. 14-15).** `geometric`: n points to the centre of curvature.
 //!    `density_gradient`: n is flipped to agree with ∇ρ_i = Σ_j (x_j − x_i)(ρ_i − ρ_j) (Eq. 15
@@ -103,6 +105,38 @@ pub enum Split {
     Mass,
 }
 
+/// The local curve of step 2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Curve {
+    /// The paper's quadratic y = a0 + a1 s + a2 s² (Eq. 12), κ = 2|a2|/(1 + a1²)^(3/2).
+    /// Through points on a circle of radius R spanning ±L its curvature reads high by about
+    /// (L/R)²/7 (the arc's s⁴ term): 4 % at L = 5h, R/Δx = 12.5.
+    #[default]
+    Quadratic,
+    /// A circle, fitted algebraically in the same frame: y = a0 + a1 s + a2 (s² + y²), i.e.
+    /// a2(s² + y²) − a1 s − y + a0 = 0 (the Kåsa form with the y coefficient fixed, so a
+    /// straight line is its limit a2 = 0); κ = 2|a2|/(1 + a1² − 4 a0 a2)^½, exact on an arc.
+    Circle,
+}
+
+/// Which interface particles the local curve is fitted through (step 2).
+///
+/// The paper fits "the interface particles" around i. Through one side's band alone the
+/// curve follows that band, one or two layers thick and offset from the interface by about
+/// Δx/2, and its staircase biases κ on small drops.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FitPoints {
+    /// The interface particles of i's own phase.
+    #[default]
+    OwnPhase,
+    /// The interface particles of every phase: both bands together, whose points centre on
+    /// the interface itself. The band thickness and the force stay per side; the curvature
+    /// smoothing also averages over both bands.
+    AllPhases,
+}
+
 fn one() -> f64 {
     1.0
 }
@@ -149,6 +183,12 @@ pub struct Params {
     /// to 35) with a 10-44 % spread.
     #[serde(default = "fit_radius")]
     pub fit_radius: f64,
+    /// Which interface particles the curve goes through.
+    #[serde(default)]
+    pub fit_points: FitPoints,
+    /// The local curve.
+    #[serde(default)]
+    pub curve: Curve,
     /// Force distribution.
     #[serde(default)]
     pub spreading: Spreading,

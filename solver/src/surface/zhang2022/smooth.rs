@@ -2,15 +2,15 @@
 //! interface particles) and the spreading of Section 5 (each particle's force distributed
 //! conservatively over its neighbours).
 
-use super::{weight, weight_sq, Params, Scratch};
+use super::{weight, weight_sq, FitPoints, Params, Scratch};
 use crate::neighbours::{CellGrid, ChunkedLists};
 use crate::particles::{Fluid, V2};
 use crate::periodic::Periodic;
 use crate::surface::{Interface, SurfaceState};
 use rayon::prelude::*;
 
-/// Replaces κ_i by its weighted mean over the fitted same-phase interface particles within
-/// the fit radius and rescales the force accordingly (the direction is kept).
+/// Replaces κ_i by its weighted mean over the fitted interface particles within the fit
+/// radius that the fit goes through (same phase, or every phase) and rescales the force accordingly (the direction is kept).
 pub fn smooth_curvature(
     params: &Params,
     fluid: &Fluid,
@@ -23,6 +23,7 @@ pub fn smooth_curvature(
     let Fluid { pos, h, phase, .. } = fluid;
     let kappa = &state.kappa;
     let flags = &state.flag;
+    let all = params.fit_points == FitPoints::AllPhases;
     // tmp.x holds the smoothed κ (tmp is a reused V2 buffer).
     tmp.clear();
     tmp.resize(kappa.len(), V2::zeros());
@@ -44,7 +45,7 @@ pub fn smooth_curvature(
             grid.for_each_candidate_range(pos[i], |range| {
                 for k in range {
                     let j = sorted[k] as usize;
-                    if j != i && phase[j] == phase[i] && fitted(j) {
+                    if j != i && (all || phase[j] == phase[i]) && fitted(j) {
                         let r = pbc.image(pos[j] - pos[i]).norm();
                         if r < rfit {
                             let wj = weight(r / rfit);
