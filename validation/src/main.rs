@@ -352,12 +352,16 @@ fn bench(a: BenchArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    // The steps run on a worker of the pool, as a harness run does (`runner::concurrent`):
+    // from outside it, every parallel section would wake a worker and wait for it.
     let run = |sim: &mut solver::scheme::Simulation, steps: u64| -> Result<f64, String> {
-        let t0 = std::time::Instant::now();
-        for _ in 0..steps {
-            sim.step().map_err(|e| e.to_string())?;
-        }
-        Ok(t0.elapsed().as_secs_f64())
+        rayon::scope(|_| {
+            let t0 = std::time::Instant::now();
+            for _ in 0..steps {
+                sim.step().map_err(|e| e.to_string())?;
+            }
+            Ok(t0.elapsed().as_secs_f64())
+        })
     };
     if let Err(e) = run(&mut sim, 10) {
         eprintln!("error: warm-up: {e}");
