@@ -2,8 +2,10 @@
 //! consistent weakly compressible EOS (the rule is in each case file): the drop of Morris
 //! (2000) and Adami et al. (2010) at a density ratio of 1, and the paper's square bubble
 //! (Section 3.3) at 0.1. At the end the body must be round by its contour (circularity
-//! within 1 % of 1), hold the Laplace jump σ/R within 3 %, and have stayed one body. The paper-
-//! parameter square cases (`square-drop`, `square-bubble`) keep their own checks.
+//! within 1 % of 1), hold the Laplace jump σ/R within 3 %, and have stayed one body. The square
+//! bubble runs twice: with the paper's quadratic curve fit and with a circle fit
+//! (`curve = "circle"`), so the report shows what the quadratic's curvature bias does to Δp.
+//! The paper-parameter square cases (`square-drop`, `square-bubble`) keep their own checks.
 
 use super::surface::{mean_pressure, sigma};
 use super::{body, body_shape, set, Observer, Profile, Registered, Series};
@@ -29,6 +31,15 @@ pub fn register() -> Vec<Registered> {
             file: "validation/cases/square-bubble-consistent.toml",
             toml: include_str!("../../cases/square-bubble-consistent.toml"),
             variant: vec![],
+            profile: bubble_profile,
+            observer: |c| Box::new(Rounding::new(c, 1)),
+        },
+        Registered {
+            name: "square-bubble-consistent-circle",
+            summary: "the paper's square bubble (Sec. 3.3, ratio 0.1) relaxing to a disk, consistent EOS, the local curve a circle instead of the quadratic of Eq. 12",
+            file: "validation/cases/square-bubble-consistent.toml",
+            toml: include_str!("../../cases/square-bubble-consistent.toml"),
+            variant: vec![set("physics.surface_tension.curve", "circle")],
             profile: bubble_profile,
             observer: |c| Box::new(Rounding::new(c, 1)),
         },

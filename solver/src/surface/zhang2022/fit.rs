@@ -249,7 +249,7 @@ fn fit_one(
 fn basis(curve: Curve, s: f64, y: f64) -> [f64; 3] {
     match curve {
         Curve::Quadratic => [1.0, s, s * s],
-        Curve::Circle => [1.0, s, s.mul_add(s, y * y)],
+        Curve::Circle => [1.0, s, s * s + y * y],
     }
 }
 
