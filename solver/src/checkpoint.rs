@@ -15,7 +15,7 @@ use crate::scheme::Simulation;
 
 const MAGIC: &[u8; 8] = b"ZSPHCKPT";
 /// Format version of checkpoints this solver writes and reads.
-pub const CHECKPOINT_VERSION: u32 = 1;
+pub const CHECKPOINT_VERSION: u32 = 2;
 
 /// Why a checkpoint cannot be used.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -114,6 +114,13 @@ pub fn to_bytes(sim: &Simulation, extra: &[u8]) -> Vec<u8> {
     for col in [&f.rho, &f.mass, &f.h, &f.rho_prev] {
         w.f64s(col.iter().cloned());
     }
+    // The anchors of reused neighbour lists (none without a skin).
+    let r = &sim.neighbours.reuse;
+    let anchors = if r.valid { r.anchor.len() } else { 0 };
+    w.u64(anchors as u64);
+    w.f64s(r.anchor[..anchors].iter().map(|v| v.x));
+    w.f64s(r.anchor[..anchors].iter().map(|v| v.y));
+    w.f64s(r.anchor_h[..anchors].iter().cloned());
     w.bytes(extra);
     w.0
 }
@@ -169,6 +176,14 @@ pub fn from_bytes(
     f.mass = col(&mut r)?;
     f.h = col(&mut r)?;
     f.rho_prev = col(&mut r)?;
+    let anchors = r.u64().ok_or_else(corrupt)? as usize;
+    if anchors != 0 && anchors != n {
+        return Err(corrupt());
+    }
+    let ax = r.f64s(anchors).ok_or_else(corrupt)?;
+    let ay = r.f64s(anchors).ok_or_else(corrupt)?;
+    let ah = r.f64s(anchors).ok_or_else(corrupt)?;
+    let anchor: Vec<V2> = ax.into_iter().zip(ay).map(|(a, b)| V2::new(a, b)).collect();
     // Derived columns, filled by `refresh_after_restore` below.
     f.p = vec![0.0; n];
     f.drho = vec![0.0; n];
@@ -179,6 +194,7 @@ pub fn from_bytes(
     sim.time = time;
     sim.step = step;
     sim.last_dt = last_dt;
+    crate::scheme::list_reuse::restore(&sim.settings, &mut sim.neighbours.reuse, anchor, ah);
     sim.refresh_after_restore();
     Ok((sim, extra))
 }

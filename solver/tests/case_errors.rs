@@ -152,6 +152,16 @@ const EDITS: &[(&str, &str, &str)] = &[
         "eta = 1.3\ntransport_velocity = { background_factor = -1.0 }",
     ),
     (
+        "negative neighbour skin",
+        "eta = 1.3",
+        "eta = 1.3\nneighbour_skin = -0.1",
+    ),
+    (
+        "neighbour skin beyond the support",
+        "eta = 1.3",
+        "eta = 1.3\nneighbour_skin = 2.0",
+    ),
+    (
         "unknown density diffusion form",
         "eta = 1.3",
         "eta = 1.3\ndensity_diffusion_form = \"molteni\"",

@@ -86,4 +86,19 @@ fn a_step_allocates_nothing() {
         ],
     );
     assert_eq!(n, 0, "dam break with shifting: {n} allocations in 20 steps");
+    // Reused lists (the rows above use the default skin): with a skin of 1 % of 2h several
+    // rebuilds happen in the 20 steps, and allocate nothing either.
+    let n = count_step_allocations(
+        &pool,
+        drop,
+        &[("numerics.dx", "0.04"), ("numerics.neighbour_skin", "0.01")],
+    );
+    assert_eq!(n, 0, "reused lists: {n} allocations in 20 steps");
+    // And a fresh search at every evaluation.
+    let n = count_step_allocations(
+        &pool,
+        drop,
+        &[("numerics.dx", "0.04"), ("numerics.neighbour_skin", "0")],
+    );
+    assert_eq!(n, 0, "fresh search: {n} allocations in 20 steps");
 }

@@ -312,15 +312,30 @@ fn the_rates_do_not_depend_on_the_thread_count() {
 
 #[test]
 fn a_checkpoint_of_a_periodic_channel_with_a_moving_wall_resumes_bitwise() {
+    resumes_bitwise("neighbour_skin = 0.0", false);
+}
+
+/// With reused neighbour lists the checkpoint carries their anchors: a run resumed between
+/// two rebuilds goes on bitwise as the run that wrote it.
+#[test]
+fn a_checkpoint_with_reused_neighbour_lists_resumes_bitwise() {
+    resumes_bitwise("neighbour_skin = 0.3", true);
+}
+
+fn resumes_bitwise(numerics: &str, between_rebuilds: bool) {
     let mut c = case(
         true,
         r#"surface_tension = { model = "zhang2022", sigma = 0.5 }"#,
-        "",
+        numerics,
     );
     c.walls.velocity.insert(solver::case::Side::Top, [0.5, 0.0]);
     let mut sim = Simulation::new(&c).unwrap();
     for _ in 0..5 {
         sim.step().unwrap();
+    }
+    if between_rebuilds {
+        // Written between rebuilds: the lists of the initial search are still in use.
+        assert_eq!(sim.neighbour_rebuilds(), 1);
     }
     let bytes = solver::checkpoint::to_bytes(&sim, b"x");
     for _ in 0..5 {

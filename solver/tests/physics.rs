@@ -374,6 +374,135 @@ fn fused_search_equals_brute_force_and_the_kernel() {
     }
 }
 
+/// Reused lists (`numerics.neighbour_skin`): at every step, between and across rebuilds,
+/// the filtered lists equal brute force at the current positions (whole lists and the later
+/// neighbours only, fixed and variable h), with the kernel's values; the rates stay within
+/// round-off of a fresh search at every evaluation; and the lists were indeed reused.
+#[test]
+fn reused_lists_equal_brute_force_while_the_particles_move() {
+    use rand::{Rng, SeedableRng};
+    let kernel = KernelKind::WendlandC2;
+    for (variable, whole) in [(false, false), (true, false), (false, true), (true, true)] {
+        let mut case = if whole {
+            free_block_with_surface_tension(kernel.name(), "zhang2022")
+        } else {
+            free_block(kernel.name(), "zhang2022")
+        };
+        case.numerics.dx = 0.02;
+        if !variable {
+            case.numerics.smoothing_length = solver::case::SmoothingLength::Fixed;
+        }
+        let mut fresh = case.clone();
+        fresh.numerics.neighbour_skin = 0.0;
+        case.numerics.neighbour_skin = 0.3;
+        let mut sim = Simulation::new(&case).unwrap();
+        let mut reference = Simulation::new(&fresh).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for k in 0..sim.fluid.len() {
+            let v = V2::new(rng.gen_range(-0.5..0.5), rng.gen_range(-0.5..0.5));
+            sim.fluid.vel[k] = v;
+            reference.fluid.vel[k] = v;
+        }
+        let steps = 40;
+        for step in 0..steps {
+            sim.step().unwrap();
+            reference.step().unwrap();
+            let f = &sim.fluid;
+            let oracle = solver::neighbours::brute_force(&f.pos, &f.h);
+            let nb = sim.fluid_neighbours();
+            for i in 0..f.len() {
+                let (js, vals) = nb.get_with(i);
+                let want: Vec<u32> = oracle[i]
+                    .iter()
+                    .copied()
+                    .filter(|&j| whole || j as usize > i)
+                    .collect();
+                assert_eq!(js, &want[..], "step {step}, particle {i}");
+                for (&j, &val) in js.iter().zip(vals) {
+                    let r = (f.pos[i] - f.pos[j as usize]).norm();
+                    let w = kernel.grad_factor(r, 0.5 * (f.h[i] + f.h[j as usize]));
+                    assert!((val - w).abs() <= 1e-12 * w.abs().max(1e-300) + 1e-9);
+                }
+            }
+        }
+        // The particle orders differ (the reference re-sorts at every evaluation): compare
+        // by id.
+        let by_id = |s: &Simulation| {
+            let mut a = vec![V2::zeros(); s.fluid.len()];
+            for (k, &id) in s.fluid.id.iter().enumerate() {
+                a[id as usize] = s.fluid.acc[k];
+            }
+            a
+        };
+        let (a, b) = (by_id(&sim), by_id(&reference));
+        let scale = b.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).norm())
+            .fold(0.0, f64::max);
+        let rebuilds = sim.neighbour_rebuilds();
+        println!(
+            "variable h {variable}, whole {whole}: {rebuilds} rebuilds in {steps} steps, \
+             largest acceleration difference {:.2e} of the largest",
+            worst / scale
+        );
+        assert!(
+            worst <= 1e-8 * scale,
+            "accelerations differ by {worst} of {scale}"
+        );
+        assert!(
+            rebuilds >= 2 && rebuilds < steps as u64 / 2,
+            "{rebuilds} rebuilds in {steps} steps"
+        );
+    }
+}
+
+/// Reused lists next to walls: a dam break's rates (wall pressure extrapolation, the walls'
+/// share of every sum) stay within round-off of a fresh search at every evaluation, by
+/// particle id, with both integrators.
+#[test]
+fn reused_lists_keep_the_walls_rates() {
+    let text = include_str!("../../validation/cases/dam-break-wet.toml");
+    for integrator in ["verlet", "symplectic"] {
+        let run = |skin: &str| {
+            let sets = [
+                ("numerics.dx".to_string(), "0.02".to_string()),
+                ("numerics.kernel".to_string(), "wendland_c2".to_string()),
+                ("numerics.integrator".to_string(), integrator.to_string()),
+                ("numerics.neighbour_skin".to_string(), skin.to_string()),
+            ];
+            let case = Case::from_toml_str(text, "dam-break-wet.toml", &sets).unwrap();
+            let mut sim = Simulation::new(&case).unwrap();
+            for _ in 0..400 {
+                sim.step().unwrap();
+            }
+            let mut a = vec![V2::zeros(); sim.fluid.len()];
+            for (k, &id) in sim.fluid.id.iter().enumerate() {
+                a[id as usize] = sim.fluid.acc[k];
+            }
+            (a, sim.neighbour_rebuilds())
+        };
+        let ((a, rebuilds), (b, _)) = (run("0.1"), run("0"));
+        let scale = b.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).norm())
+            .fold(0.0, f64::max);
+        println!(
+            "{integrator}: {rebuilds} rebuilds in 400 steps, largest acceleration difference \
+             {:.2e} of the largest",
+            worst / scale
+        );
+        assert!(worst <= 1e-8 * scale, "{integrator}: {worst} of {scale}");
+        assert!(
+            (2..200).contains(&rebuilds),
+            "{integrator}: {rebuilds} rebuilds in 400 steps"
+        );
+    }
+}
+
 /// The symmetric force pass (each fluid pair once, scattered to both sides) against Eqs.
 /// 4-5 written out one particle at a time, with every term on: two phases, random
 /// velocities and densities, gravity (for the δ-SPH hydrostatic part), both pressure forms,

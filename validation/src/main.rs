@@ -368,6 +368,7 @@ fn bench(a: BenchArgs) -> ExitCode {
         return ExitCode::from(2);
     }
     sim.reset_stage_seconds();
+    let rebuilds_before = sim.neighbour_rebuilds();
     let seconds = match run(&mut sim, a.steps) {
         Ok(s) => s,
         Err(e) => {
@@ -388,6 +389,7 @@ fn bench(a: BenchArgs) -> ExitCode {
         "kernel": case.numerics.kernel.name(),
         "dx": case.numerics.dx,
         "stage_seconds": sim.stage_seconds(),
+        "neighbour_rebuilds": sim.neighbour_rebuilds() - rebuilds_before,
     });
     emit(&format!("{out}\n"));
     ExitCode::SUCCESS

@@ -112,7 +112,7 @@ fn a_checkpoint_from_another_case_or_version_is_refused() {
     std::fs::write(a.join(CASE).join("checkpoint.bin"), &bad).unwrap();
     let err = resume_short(&a);
     assert!(
-        err.contains("checkpoint format version 99, this solver reads version 1"),
+        err.contains("checkpoint format version 99, this solver reads version 2"),
         "{err}"
     );
     // Not a checkpoint at all.

@@ -477,10 +477,22 @@ pub struct Numerics {
     /// `crate::transport_velocity`), if any; not together with `shifting`.
     #[serde(default)]
     pub transport_velocity: Option<crate::transport_velocity::Params>,
+    /// Skin of the reused neighbour lists (Verlet lists), as a fraction of the support
+    /// 2 h_max; 0 searches afresh at every evaluation. With a skin s the search lists every
+    /// pair within (h_i + h_j) + 2 s h_max and later evaluations only filter those lists,
+    /// until some particle has moved (plus grown its h) by half the skin
+    /// (`crate::scheme::list_reuse`). The default 0.1 was measured on the harness's cases
+    /// (docs/performance.md); results differ from a fresh search by round-off only.
+    #[serde(default = "default_neighbour_skin")]
+    pub neighbour_skin: f64,
 }
 
 fn default_verlet_reset() -> u64 {
     10
+}
+
+fn default_neighbour_skin() -> f64 {
+    0.1
 }
 
 /// Time-step control.

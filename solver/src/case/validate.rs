@@ -92,6 +92,17 @@ impl Case {
             n.artificial_viscosity,
         )?;
         non_negative(file, "numerics.density_diffusion", n.density_diffusion)?;
+        non_negative(file, "numerics.neighbour_skin", n.neighbour_skin)?;
+        if n.neighbour_skin > 1.0 {
+            return bad(
+                file,
+                "numerics.neighbour_skin",
+                format!(
+                    "must be at most 1 (a fraction of the support 2h), got {}",
+                    n.neighbour_skin
+                ),
+            );
+        }
         if n.verlet_reset == 0 {
             return bad(file, "numerics.verlet_reset", "must be at least 1".into());
         }

@@ -27,6 +27,7 @@
 pub mod density_gradient;
 pub mod forces;
 pub mod kernel_correction;
+pub mod list_reuse;
 pub mod pressure;
 pub mod search;
 mod settings;
@@ -159,7 +160,7 @@ pub struct Simulation {
     /// The step the next evaluation's rates are for, s: the transport velocity's ṽ − v
     /// = ½Δt â depends on it (the step under way; at the end of a step, that step's).
     evaluation_dt: f64,
-    neighbours: Neighbours,
+    pub(crate) neighbours: Neighbours,
     permute_scratch: PermuteScratch,
     /// Block buffers of the symmetric fluid-fluid force pass.
     pair_sums: BlockScatter,
@@ -219,7 +220,7 @@ impl Simulation {
     /// the step that wrote the checkpoint left them (the kill/resume test checks this).
     pub fn refresh_after_restore(&mut self) {
         self.evaluation_dt = self.last_dt;
-        self.compute_derivatives();
+        self.evaluate(true);
     }
 
     /// Sets the step the next [`Simulation::compute_derivatives`] is for (the transport
@@ -375,6 +376,12 @@ impl Simulation {
     /// Recomputes every derived quantity and the rates (a, dρ/dt) from positions,
     /// velocities and densities: the stages of one evaluation, in order.
     pub fn compute_derivatives(&mut self) {
+        self.evaluate(false);
+    }
+
+    /// [`Simulation::compute_derivatives`]; `restored`: the state (and the anchors of reused
+    /// lists, if any) was just read from a checkpoint, in its stored order.
+    fn evaluate(&mut self, restored: bool) {
         // The state is about to change: extremes of the last health check no longer hold.
         self.next_extremes = None;
         let mut clock = Instant::now();
@@ -386,12 +393,23 @@ impl Simulation {
         let mut st = self.stage;
         let s = &self.settings;
         search::update_smoothing_length(s, &mut self.fluid);
-        search::sort(
-            s,
-            &mut self.neighbours,
-            &mut self.fluid,
-            &mut self.permute_scratch,
-        );
+        // Reused lists restored with their anchors keep the stored order.
+        let keep = restored && s.neighbour_skin > 0.0 && self.neighbours.reuse.valid;
+        let rebuild = !keep && list_reuse::needs_rebuild(s, &self.neighbours.reuse, &self.fluid);
+        if rebuild {
+            search::sort(
+                s,
+                &mut self.neighbours,
+                &mut self.fluid,
+                &mut self.permute_scratch,
+            );
+            if s.neighbour_skin > 0.0 {
+                list_reuse::anchor(s, &mut self.neighbours.reuse, &self.fluid);
+            }
+        }
+        if s.neighbour_skin > 0.0 && (rebuild || keep) {
+            list_reuse::build_candidates(s, &mut self.neighbours.reuse, &self.walls);
+        }
         lap(&mut st.sort);
         pressure::compute(
             &self.phases,
@@ -502,6 +520,13 @@ impl Simulation {
             lap(&mut st.shifting);
         });
         self.stage = st;
+    }
+
+    /// How many times the neighbour lists were searched afresh while reused between
+    /// evaluations (`numerics.neighbour_skin` > 0; 0 without a skin, which searches at every
+    /// evaluation).
+    pub fn neighbour_rebuilds(&self) -> u64 {
+        self.neighbours.reuse.rebuilds
     }
 
     /// Seconds spent in each stage so far.

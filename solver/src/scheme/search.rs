@@ -27,6 +27,8 @@ pub struct Neighbours {
     perm: Vec<u32>,
     /// The cell side the fluid grid was last built for (2 h_max), m.
     cell: f64,
+    /// Candidate lists kept between evaluations (with `numerics.neighbour_skin` > 0).
+    pub reuse: super::list_reuse::Reuse,
 }
 
 /// h_i = η (m_i/ρ_i)^(1/2) (Zhang et al. 2022, Section 4.1.3) with a variable smoothing
@@ -94,7 +96,12 @@ pub fn fluid_lists<K: Kernel>(
     nb.fluid.set_periodic(per);
     let Fluid { pos, vel, h, .. } = fluid;
     let n = pos.len();
-    let last = |i: usize| grid.last_candidate(pos[i]).max(i);
+    // With a skin the pairs come from the candidate lists (ascending), else from the grid.
+    let cand = (s.neighbour_skin > 0.0).then_some(&nb.reuse.fluid);
+    let last = |i: usize| match cand {
+        Some(c) => c.get(i).last().map_or(i, |&j| (j as usize).max(i)),
+        None => grid.last_candidate(pos[i]).max(i),
+    };
     let (block, _) = strain_sums.plan(n, last);
     let chunks = nb.fluid.chunks_for(n, block, later_only);
     strain_sums.run_blocks(chunks, last, |i, csr, out| {
@@ -148,7 +155,25 @@ pub fn fluid_lists<K: Kernel>(
                 }
             };
         }
-        if per.any() {
+        if let Some(c) = cand {
+            let list = c.get(i);
+            let (early, late) = list.split_at(list.partition_point(|&j| (j as usize) < i));
+            let (early, late) = (
+                early.iter().map(|&j| j as usize),
+                late.iter().map(|&j| j as usize),
+            );
+            if per.any() {
+                if !later_only {
+                    scan!(early, false, true);
+                }
+                scan!(late, true, true);
+            } else {
+                if !later_only {
+                    scan!(early, false, false);
+                }
+                scan!(late, true, false);
+            }
+        } else if per.any() {
             // Up to nine ranges in increasing order, wrapped round the periodic axes.
             let (ranges, k) = grid.periodic_ranges(xi);
             for &(a, b) in &ranges[..k] {
@@ -178,6 +203,10 @@ pub fn wall_lists(s: &Settings, fluid: &Fluid, walls: &WallParticles, nb: &mut N
     nb.wall_fluid.set_periodic(per);
     if walls.is_empty() {
         nb.fluid_wall.build(fluid.len(), |_, _| {});
+        return;
+    }
+    if s.neighbour_skin > 0.0 {
+        filter_wall_lists(s, fluid, walls, nb);
         return;
     }
     let axes = s.periodic_axes();
@@ -213,5 +242,30 @@ pub fn wall_lists(s: &Settings, fluid: &Fluid, walls: &WallParticles, nb: &mut N
                 }
             }
         });
+    });
+}
+
+/// The wall lists filtered from the candidates of the last rebuild ([`super::list_reuse`]),
+/// with the fresh search's test.
+fn filter_wall_lists(s: &Settings, fluid: &Fluid, walls: &WallParticles, nb: &mut Neighbours) {
+    let per = s.periodic;
+    let (fpos, fh, wpos) = (&fluid.pos, &fluid.h, &walls.pos);
+    let r = &nb.reuse;
+    nb.fluid_wall.build(fpos.len(), |i, out| {
+        let (xi, s) = (fpos[i], 2.0 * fh[i]);
+        for &w in r.fluid_wall.get(i) {
+            if per.image(xi - wpos[w as usize]).norm_squared() <= s * s {
+                out.push(w);
+            }
+        }
+    });
+    nb.wall_fluid.build(wpos.len(), |w, out| {
+        let xw = wpos[w];
+        for &j in r.wall_fluid.get(w) {
+            let s = 2.0 * fh[j as usize];
+            if per.image(xw - fpos[j as usize]).norm_squared() <= s * s {
+                out.push(j);
+            }
+        }
     });
 }

@@ -78,6 +78,9 @@ pub struct Settings {
     pub full_lattice_divergence: f64,
     /// The periodic axes of the domain box.
     pub periodic: crate::periodic::Periodic,
+    /// Skin of the reused neighbour lists, a fraction of 2 h_max (0: a fresh search at every
+    /// evaluation).
+    pub neighbour_skin: f64,
 }
 
 impl Settings {
@@ -172,6 +175,7 @@ impl Settings {
                 if axes[1] { hi[1] } else { hi[1] + pad },
             ),
             periodic: crate::periodic::Periodic::new(lo, hi, axes),
+            neighbour_skin: n.neighbour_skin,
             full_lattice_divergence: crate::with_kernel!(n.kernel, K => {
                 zhang2022::full_lattice_divergence::<K>(n.dx, n.eta)
             }),
