@@ -36,9 +36,7 @@ pub fn classify<K: Kernel>(
             let reach = params.c * hi;
             let mut other = false;
             let mut nearest = f64::INFINITY;
-            let mut grad = V2::zeros();
             let mut div = 0.0;
-            let mut kernel_sum = V2::zeros();
             let (js, fws) = inp.fluid_lists.get_with(i);
             for (&j, &fw) in js.iter().zip(fws) {
                 let j = j as usize;
@@ -50,25 +48,37 @@ pub fn classify<K: Kernel>(
                         (nearest, *across) = (r2, rho[j]);
                     }
                 }
-                grad += d * (rhoi - rho[j]);
-                let vj = vol[j];
-                div -= vj * fw * r2;
-                kernel_sum += vj * fw * (-d);
+                div -= vol[j] * fw * r2;
             }
             let si = K::scale(hi);
-            for &w in inp.fluid_wall.get(i) {
-                let w = w as usize;
+            let wall = |w: &u32| {
+                let w = *w as usize;
                 let d = pbc.image(walls.pos[w] - xi);
                 let r2 = d.norm_squared();
-                let fw = K::grad_factor_at(r2.sqrt(), &si);
+                (w, d, r2, K::grad_factor_at(r2.sqrt(), &si))
+            };
+            for (w, _, r2, fw) in inp.fluid_wall.get(i).iter().map(wall) {
                 div -= walls.volume[w] * fw * r2;
-                kernel_sum += walls.volume[w] * fw * (-d);
             }
+            // The direction sums, only where they are used (most particles are neither).
             if other {
                 *flag = Interface::Interface;
+                let mut grad = V2::zeros();
+                for &j in js {
+                    let j = j as usize;
+                    grad += pbc.image(pos[j] - xi) * (rhoi - rho[j]);
+                }
                 *light = grad;
             } else if params.free_surface && div < params.free_surface_threshold * div_full {
                 *flag = Interface::FreeSurface;
+                let mut kernel_sum = V2::zeros();
+                for (&j, &fw) in js.iter().zip(fws) {
+                    let j = j as usize;
+                    kernel_sum += vol[j] * fw * (-pbc.image(pos[j] - xi));
+                }
+                for (w, d, _, fw) in inp.fluid_wall.get(i).iter().map(wall) {
+                    kernel_sum += walls.volume[w] * fw * (-d);
+                }
                 // Σ V_j ∇_iW_ij points into the fluid; the void (lighter) is opposite.
                 *light = -kernel_sum;
             }
