@@ -283,6 +283,21 @@ fn total_momentum_is_conserved_to_round_off() {
     }
 }
 
+/// The free block at Δx = 0.02 m (2,500 particles) with the Eq. 5 viscosity: whole lists
+/// (with surface tension) or the later neighbours only, variable or fixed h.
+fn lists_block(kernel: KernelKind, variable: bool, whole: bool) -> Case {
+    let mut case = if whole {
+        free_block_with_surface_tension(kernel.name(), "zhang2022")
+    } else {
+        free_block(kernel.name(), "zhang2022")
+    };
+    case.numerics.dx = 0.02;
+    if !variable {
+        case.numerics.smoothing_length = solver::case::SmoothingLength::Fixed;
+    }
+    case
+}
+
 /// The neighbour search is also the strain-rate pass (each pair once, scattered to both
 /// sides) and stores ∇W_ij/r_ij per pair: its lists must equal brute force (only the later
 /// neighbours without surface tension, all with it), its values the kernel, and its strain
@@ -293,15 +308,7 @@ fn fused_search_equals_brute_force_and_the_kernel() {
     use rand::{Rng, SeedableRng};
     for kernel in KernelKind::ALL {
         for (variable, whole) in [(false, false), (true, false), (false, true), (true, true)] {
-            let mut case = if whole {
-                free_block_with_surface_tension(kernel.name(), "zhang2022")
-            } else {
-                free_block(kernel.name(), "zhang2022")
-            };
-            case.numerics.dx = 0.02;
-            if !variable {
-                case.numerics.smoothing_length = solver::case::SmoothingLength::Fixed;
-            }
+            let case = lists_block(kernel, variable, whole);
             let mut sim = Simulation::new(&case).unwrap();
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
             for v in sim.fluid.vel.iter_mut() {
@@ -383,15 +390,7 @@ fn reused_lists_equal_brute_force_while_the_particles_move() {
     use rand::{Rng, SeedableRng};
     let kernel = KernelKind::WendlandC2;
     for (variable, whole) in [(false, false), (true, false), (false, true), (true, true)] {
-        let mut case = if whole {
-            free_block_with_surface_tension(kernel.name(), "zhang2022")
-        } else {
-            free_block(kernel.name(), "zhang2022")
-        };
-        case.numerics.dx = 0.02;
-        if !variable {
-            case.numerics.smoothing_length = solver::case::SmoothingLength::Fixed;
-        }
+        let mut case = lists_block(kernel, variable, whole);
         let mut fresh = case.clone();
         fresh.numerics.neighbour_skin = 0.0;
         case.numerics.neighbour_skin = 0.3;
@@ -427,20 +426,8 @@ fn reused_lists_equal_brute_force_while_the_particles_move() {
         }
         // The particle orders differ (the reference re-sorts at every evaluation): compare
         // by id.
-        let by_id = |s: &Simulation| {
-            let mut a = vec![V2::zeros(); s.fluid.len()];
-            for (k, &id) in s.fluid.id.iter().enumerate() {
-                a[id as usize] = s.fluid.acc[k];
-            }
-            a
-        };
-        let (a, b) = (by_id(&sim), by_id(&reference));
-        let scale = b.iter().map(|v| v.norm()).fold(0.0, f64::max);
-        let worst = a
-            .iter()
-            .zip(&b)
-            .map(|(x, y)| (x - y).norm())
-            .fold(0.0, f64::max);
+        let (worst, scale) =
+            largest_difference(&accelerations_by_id(&sim), &accelerations_by_id(&reference));
         let rebuilds = sim.neighbour_rebuilds();
         println!(
             "variable h {variable}, whole {whole}: {rebuilds} rebuilds in {steps} steps, \
@@ -456,6 +443,26 @@ fn reused_lists_equal_brute_force_while_the_particles_move() {
             "{rebuilds} rebuilds in {steps} steps"
         );
     }
+}
+
+/// The fluid's accelerations indexed by particle id.
+fn accelerations_by_id(sim: &Simulation) -> Vec<V2> {
+    let mut a = vec![V2::zeros(); sim.fluid.len()];
+    for (k, &id) in sim.fluid.id.iter().enumerate() {
+        a[id as usize] = sim.fluid.acc[k];
+    }
+    a
+}
+
+/// (largest |a − b|, largest |b|).
+fn largest_difference(a: &[V2], b: &[V2]) -> (f64, f64) {
+    let scale = b.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let worst = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).norm())
+        .fold(0.0, f64::max);
+    (worst, scale)
 }
 
 /// Reused lists next to walls: a dam break's rates (wall pressure extrapolation, the walls'
@@ -477,19 +484,10 @@ fn reused_lists_keep_the_walls_rates() {
             for _ in 0..400 {
                 sim.step().unwrap();
             }
-            let mut a = vec![V2::zeros(); sim.fluid.len()];
-            for (k, &id) in sim.fluid.id.iter().enumerate() {
-                a[id as usize] = sim.fluid.acc[k];
-            }
-            (a, sim.neighbour_rebuilds())
+            (accelerations_by_id(&sim), sim.neighbour_rebuilds())
         };
         let ((a, rebuilds), (b, _)) = (run("0.1"), run("0"));
-        let scale = b.iter().map(|v| v.norm()).fold(0.0, f64::max);
-        let worst = a
-            .iter()
-            .zip(&b)
-            .map(|(x, y)| (x - y).norm())
-            .fold(0.0, f64::max);
+        let (worst, scale) = largest_difference(&a, &b);
         println!(
             "{integrator}: {rebuilds} rebuilds in 400 steps, largest acceleration difference \
              {:.2e} of the largest",
