@@ -394,7 +394,7 @@ impl Simulation {
         let s = &self.settings;
         search::update_smoothing_length(s, &mut self.fluid);
         // Reused lists restored with their anchors keep the stored order.
-        let keep = restored && s.neighbour_skin > 0.0 && self.neighbours.reuse.valid;
+        let keep = restored && self.neighbours.reuse.valid;
         let rebuild = !keep && list_reuse::needs_rebuild(s, &self.neighbours.reuse, &self.fluid);
         if rebuild {
             search::sort(

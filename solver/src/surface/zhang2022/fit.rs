@@ -218,7 +218,7 @@ fn fit_one(
     let a = solve3(m, b, hi)?;
     let (a1, a2) = (a[1], a[2]);
     let g = (1.0 + a1 * a1).sqrt();
-    let k = curvature(params.curve, a)?;
+    let k = curvature(params.curve, a, g)?;
     let nl = (-a1 * t + n0) / g; // unit normal on the +y side
     let mut nn = if a2 >= 0.0 { nl } else { -nl };
     if params.normal_sign == NormalSign::DensityGradient && light.dot(&nn) < 0.0 {
@@ -253,10 +253,9 @@ fn basis(curve: Curve, s: f64, y: f64) -> [f64; 3] {
     }
 }
 
-/// The curvature at s = 0 of the fitted curve with coefficients `a`: 2|a2|/(1 + a1²)^(3/2)
-/// (quadratic) or 2|a2|/(1 + a1² − 4 a0 a2)^½ (circle; None when no real circle).
-fn curvature(curve: Curve, a: [f64; 3]) -> Option<f64> {
-    let g = (1.0 + a[1] * a[1]).sqrt();
+/// The curvature at s = 0 of the fitted curve with coefficients `a`, g = (1 + a1²)^½:
+/// 2|a2|/g³ (quadratic) or 2|a2|/(g² − 4 a0 a2)^½ (circle; None when no real circle).
+fn curvature(curve: Curve, a: [f64; 3], g: f64) -> Option<f64> {
     match curve {
         Curve::Quadratic => Some(2.0 * a[2].abs() / (g * g * g)),
         Curve::Circle => {
@@ -323,7 +322,8 @@ mod tests {
                 b[i] += w * p[i] * y;
             }
         }
-        curvature(curve, solve3(m, b, 0.1 * l).unwrap()).unwrap() * r
+        let a = solve3(m, b, 0.1 * l).unwrap();
+        curvature(curve, a, (1.0 + a[1] * a[1]).sqrt()).unwrap() * r
     }
 
     #[test]
@@ -359,7 +359,8 @@ mod tests {
                 b[i] += p[i] * y;
             }
         }
-        let k = curvature(Curve::Circle, solve3(m, b, 0.013).unwrap()).unwrap();
+        let a = solve3(m, b, 0.013).unwrap();
+        let k = curvature(Curve::Circle, a, (1.0 + a[1] * a[1]).sqrt()).unwrap();
         assert!(k.abs() < 1e-8, "κ = {k}");
     }
 

@@ -10,7 +10,8 @@ use crate::surface::{Interface, SurfaceState};
 use rayon::prelude::*;
 
 /// Replaces κ_i by its weighted mean over the fitted interface particles within the fit
-/// radius that the fit goes through (same phase, or every phase) and rescales the force accordingly (the direction is kept).
+/// radius that the fit goes through (same phase, or every phase) and rescales the force
+/// accordingly (the direction is kept).
 pub fn smooth_curvature(
     params: &Params,
     fluid: &Fluid,
