@@ -123,8 +123,8 @@ struct Members<'a> {
 
 impl Members<'_> {
     /// Calls `f(j, x_j − x_i, same phase)` for the interface particles j ≠ i within `rfit`
-    /// of i that the fit goes through, without collecting them (a step allocates nothing).
-    fn visit(&self, i: usize, rfit: f64, f: &mut dyn FnMut(usize, V2, bool)) {
+    /// of i that the fit goes through, in the grid's order.
+    fn visit(&self, i: usize, rfit: f64, mut f: impl FnMut(usize, V2, bool)) {
         let Fluid { pos, phase, .. } = self.fluid;
         let (xi, phi, per, all) = (pos[i], phase[i], self.periodic, self.all_phases);
         self.grid.for_each_candidate_range(xi, |range| {
@@ -140,6 +140,22 @@ impl Members<'_> {
             }
         });
     }
+}
+
+/// A point of a particle's fit: the member j, x_j − x_i, whether j is of i's phase, and the
+/// fit weight (1 − (r/r_fit)²)².
+#[derive(Debug, Clone, Copy)]
+struct Point {
+    j: usize,
+    d: V2,
+    same: bool,
+    w: f64,
+}
+
+thread_local! {
+    /// Each worker's list of the fit points of the particle it is fitting: gathered once,
+    /// read by the three passes of the fit (grown in the first steps, then reused).
+    static POINTS: std::cell::RefCell<Vec<Point>> = std::cell::RefCell::new(Vec::with_capacity(256));
 }
 
 /// What particle i's fit reads of the other side: the lighter side's direction and the
@@ -158,34 +174,49 @@ fn fit_one(
     fl: Interface,
     i: usize,
 ) -> Option<Fitted> {
-    let light = sides.light;
-    let Fluid { rho, h, .. } = members.fluid;
-    let hi = h[i];
+    let hi = members.fluid.h[i];
     let rfit = params.fit_radius * hi;
-    let visit = |f: &mut dyn FnMut(usize, V2, bool)| members.visit(i, rfit, f);
-    // The fit weight (1 − (r/r_fit)²)².
-    let w_fit = |d: V2| weight(d.norm() / rfit);
-    let mut count = 1usize;
+    POINTS.with_borrow_mut(|points| {
+        points.clear();
+        // The fit weight (1 − (r/r_fit)²)².
+        members.visit(i, rfit, |j, d, same| {
+            let w = weight(d.norm() / rfit);
+            points.push(Point { j, d, same, w });
+        });
+        fit_points(params, members.fluid, vol, sides, fl, i, points)
+    })
+}
+
+/// The fit of particle i through its fit points (i itself excluded from `points`).
+fn fit_points(
+    params: &Params,
+    fluid: &Fluid,
+    vol: &[f64],
+    sides: &Sides,
+    fl: Interface,
+    i: usize,
+    points: &[Point],
+) -> Option<Fitted> {
+    let light = sides.light;
+    let Fluid { rho, h, .. } = fluid;
+    let hi = h[i];
+    if 1 + points.len() < params.min_fit_points {
+        return None;
+    }
     // Principal direction of the points around i (i included), weighted.
     let (mut sw, mut c) = (1.0, V2::zeros());
-    visit(&mut |_, d, _| {
-        let w = w_fit(d);
-        sw += w;
-        c += w * d;
-        count += 1;
-    });
-    if count < params.min_fit_points {
-        return None;
+    for p in points {
+        sw += p.w;
+        c += p.w * p.d;
     }
     let c = c / sw;
     let (mut cxx, mut cxy, mut cyy) = (c.x * c.x, c.x * c.y, c.y * c.y);
-    visit(&mut |_, d, _| {
-        let w = w_fit(d);
-        let e = d - c;
-        cxx += w * e.x * e.x;
-        cxy += w * e.x * e.y;
-        cyy += w * e.y * e.y;
-    });
+    for p in points {
+        let e = p.d - c;
+        cxx += p.w * e.x * e.x;
+        cxy += p.w * e.x * e.y;
+        cyy += p.w * e.y * e.y;
+    }
     let theta = 0.5 * (2.0 * cxy).atan2(cxx - cyy);
     let t = V2::new(theta.cos(), theta.sin());
     let n0 = V2::new(-t.y, t.x);
@@ -206,13 +237,13 @@ fn fit_one(
     add(0.0, 0.0, 1.0);
     let strip = 2.0 * hi;
     let mut ell = vol[i] * weight(0.0);
-    visit(&mut |j, d, same| {
-        let (s, y) = (d.dot(&t), d.dot(&n0));
-        add(s, y, w_fit(d));
-        if same && y.abs() < strip {
-            ell += vol[j] * weight(s / strip);
+    for p in points {
+        let (s, y) = (p.d.dot(&t), p.d.dot(&n0));
+        add(s, y, p.w);
+        if p.same && y.abs() < strip {
+            ell += vol[p.j] * weight(s / strip);
         }
-    });
+    }
     // ∫ (1 − (s/L)²)² ds over [−L, L] = 16 L/15.
     let ell = ell / (16.0 * strip / 15.0);
     let a = solve3(m, b, hi)?;

@@ -42,12 +42,20 @@ pub fn smooth_curvature(
                 return;
             }
             let rfit = params.fit_radius * h[i];
+            // A bound on r² a little above r_fit² (by far more than the roundings of r²,
+            // √ and r_fit²), so the square root is taken only near the stencil; r < r_fit
+            // decides.
+            let r2_bound = rfit * rfit * (1.0 + 1e-12);
             let (mut s, mut w) = (kappa[i], 1.0);
             grid.for_each_candidate_range(pos[i], |range| {
                 for k in range {
                     let j = sorted[k] as usize;
                     if j != i && (all || phase[j] == phase[i]) && fitted(j) {
-                        let r = pbc.image(pos[j] - pos[i]).norm();
+                        let r2 = pbc.image(pos[j] - pos[i]).norm_squared();
+                        if r2 >= r2_bound {
+                            continue;
+                        }
+                        let r = r2.sqrt();
                         if r < rfit {
                             let wj = weight(r / rfit);
                             s += wj * kappa[j];
