@@ -78,6 +78,8 @@ pub fn combined(name: &str, inputs: &[CaseResult]) -> CaseResult {
         },
         force_passes_per_step: first.force_passes_per_step,
         neighbours_per_particle: first.neighbours_per_particle,
+        neighbour_rebuilds: inputs.iter().map(|r| r.neighbour_rebuilds).sum(),
+        stage_seconds: None,
         threads: first.threads,
         git_commit: first.git_commit.clone(),
         kernel: first.kernel.clone(),

@@ -279,6 +279,14 @@ pub struct CaseResult {
     /// Mean fluid neighbours per particle at the end.
     #[serde(deserialize_with = "nan_if_null")]
     pub neighbours_per_particle: f64,
+    /// Neighbour searches made while the lists were reused between evaluations (0 when a
+    /// search runs at every evaluation), counted since the run started or resumed.
+    #[serde(default)]
+    pub neighbour_rebuilds: u64,
+    /// Wall-clock seconds of each stage of the scheme since the run started or resumed
+    /// (absent for derived results).
+    #[serde(default)]
+    pub stage_seconds: Option<solver::scheme::StageSeconds>,
     /// Rayon threads.
     pub threads: usize,
     /// Commit of the code that ran.

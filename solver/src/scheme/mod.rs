@@ -98,7 +98,7 @@ pub struct Derived {
 
 /// Wall-clock seconds spent in each stage of the scheme since the simulation was built (or
 /// since [`Simulation::reset_stage_seconds`]); the bench command prints them.
-#[derive(Debug, Clone, Copy, Default, serde::Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StageSeconds {
     /// The health check and the time-step limits (one pass at the end of each step).
     pub limits_and_health: f64,

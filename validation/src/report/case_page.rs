@@ -349,6 +349,47 @@ fn snapshot_figures(r: &CaseResult, figs: &mut Figures) -> std::io::Result<()> {
     Ok(())
 }
 
+/// Where the stepping's time went: each stage's seconds and share, largest first (empty for
+/// derived results).
+fn stages_html(r: &CaseResult) -> String {
+    let Some(st) = r.stage_seconds else {
+        return String::new();
+    };
+    let mut stages = [
+        ("surface tension", st.surface_tension),
+        ("forces", st.forces),
+        ("neighbour lists", st.neighbours),
+        ("EOS and walls", st.eos_and_walls),
+        ("strain rate", st.strain_rate),
+        ("shifting", st.shifting),
+        ("sort", st.sort),
+        ("limits and health", st.limits_and_health),
+        ("integrator", st.integrate),
+    ];
+    let total: f64 = stages.iter().map(|s| s.1).sum();
+    if total <= 0.0 {
+        return String::new();
+    }
+    stages.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let parts: Vec<String> = stages
+        .iter()
+        .filter(|s| s.1 > 0.0)
+        .map(|(name, t)| format!("{name} {t:.2} s ({:.0} %)", 100.0 * t / total))
+        .collect();
+    let searches = if r.neighbour_rebuilds > 0 {
+        format!(
+            "; the reused neighbour lists searched afresh {} times",
+            r.neighbour_rebuilds
+        )
+    } else {
+        String::new()
+    };
+    format!(
+        "<p>Stages of the stepping: {}{searches}.</p>\n",
+        parts.join(", ")
+    )
+}
+
 /// The page's HTML: the run, its outcome, checks, plots, files and parameters.
 fn page(dir: &Path, r: &CaseResult, figs: &[(String, String)]) -> String {
     let mut h = String::new();
@@ -379,6 +420,7 @@ fn page(dir: &Path, r: &CaseResult, figs: &[(String, String)]) -> String {
         r.dt_range[1],
         esc(&gov.join(", "))
     );
+    h.push_str(&stages_html(r));
     h.push_str(&outcome_html(r));
     if !r.checks.is_empty() {
         h.push_str("<h2>Checks</h2>\n");
