@@ -65,7 +65,8 @@ pub fn sort_members(
 }
 
 /// What the fit gives a particle.
-struct Fitted {
+#[derive(Debug, Clone, Copy)]
+pub struct Fitted {
     kappa: f64,
     normal: V2,
     band: f64,
@@ -73,8 +74,9 @@ struct Fitted {
 }
 
 /// Fits every interface and free-surface particle: κ, n, ℓ and f_S/ρ in `state`; κ = NaN
-/// where there are too few points or the fit is degenerate.
-pub fn fit(params: &Params, inp: &Inputs, scratch: &Scratch, state: &mut SurfaceState) {
+/// where there are too few points or the fit is degenerate. The members are fitted in
+/// parallel (each into `scratch.fitted`), then written to their rows.
+pub fn fit(params: &Params, inp: &Inputs, scratch: &mut Scratch, state: &mut SurfaceState) {
     let flags = &state.flag;
     let members = Members {
         fluid: inp.fluid,
@@ -83,32 +85,34 @@ pub fn fit(params: &Params, inp: &Inputs, scratch: &Scratch, state: &mut Surface
         periodic: inp.fluid_lists.periodic(),
         all_phases: params.fit_points == FitPoints::AllPhases,
     };
-    state
-        .kappa
+    let (lighter, other_rho) = (&scratch.lighter, &scratch.other_rho);
+    scratch.fitted.clear();
+    scratch.fitted.resize(scratch.members.len(), None);
+    scratch
+        .fitted
         .par_iter_mut()
-        .zip(state.normal.par_iter_mut())
-        .zip(state.accel.par_iter_mut().zip(state.band.par_iter_mut()))
-        .enumerate()
-        .with_min_len(64)
-        .for_each(|(i, ((kappa, normal), (accel, band)))| {
-            let fl = flags[i];
-            if !matches!(fl, Interface::Interface | Interface::FreeSurface) {
-                return;
-            }
+        .zip(scratch.members.par_iter())
+        .with_min_len(8)
+        .for_each(|(out, &i)| {
+            let i = i as usize;
             let sides = Sides {
-                light: scratch.lighter[i],
-                other_rho: scratch.other_rho[i],
+                light: lighter[i],
+                other_rho: other_rho[i],
             };
-            match fit_one(params, &members, inp.volume, &sides, fl, i) {
-                Some(f) => {
-                    *kappa = f.kappa;
-                    *normal = f.normal;
-                    *band = f.band;
-                    *accel = f.accel;
-                }
-                None => *kappa = f64::NAN,
-            }
+            *out = fit_one(params, &members, inp.volume, &sides, flags[i], i);
         });
+    for (f, &i) in scratch.fitted.iter().zip(&scratch.members) {
+        let i = i as usize;
+        match f {
+            Some(f) => {
+                state.kappa[i] = f.kappa;
+                state.normal[i] = f.normal;
+                state.band[i] = f.band;
+                state.accel[i] = f.accel;
+            }
+            None => state.kappa[i] = f64::NAN,
+        }
+    }
 }
 
 /// The interface particles on their grid.

@@ -282,6 +282,15 @@ pub struct Scratch {
     members: Vec<u32>,
     member_pos: Vec<V2>,
     sorted: Vec<u32>,
+    /// Each member's fit, in the order of `members`.
+    fitted: Vec<Option<fit::Fitted>>,
+    /// A value per member, in the order of `members`: the smoothed κ (1/m), then the
+    /// spreading's normalisation S_j (m² or kg/m).
+    member_values: Vec<f64>,
+    /// The particles that receive spread force (forced, or next to a forced one), ascending.
+    near_list: Vec<u32>,
+    /// Their spread acceleration, in the order of `near_list`, m/s².
+    near_accel: Vec<V2>,
     keys: Vec<u32>,
     perm: Vec<u32>,
     grid: CellGrid,
@@ -320,24 +329,26 @@ pub fn compute<K: Kernel>(
     }
     fit::fit(params, inp, scratch, state);
     if params.smooth_curvature {
+        let members = smooth::Members {
+            list: &scratch.members,
+            sorted: &scratch.sorted,
+        };
         smooth::smooth_curvature(
             params,
             inp.fluid,
             periodic,
             &scratch.grid,
-            &scratch.sorted,
+            &members,
             state,
-            &mut scratch.force,
+            &mut scratch.member_values,
         );
     }
-    for (f, k) in state.flag.iter_mut().zip(&state.kappa) {
-        if k.is_nan() {
-            *f = Interface::NoFit;
-        }
-    }
-    for k in state.kappa.iter_mut() {
-        if k.is_nan() {
-            *k = 0.0;
+    // Only a member's fit can fail.
+    for &i in &scratch.members {
+        let i = i as usize;
+        if state.kappa[i].is_nan() {
+            state.flag[i] = Interface::NoFit;
+            state.kappa[i] = 0.0;
         }
     }
     if params.spreading == Spreading::Kernel {
@@ -345,7 +356,9 @@ pub fn compute<K: Kernel>(
             Split::Volume => inp.volume,
             Split::Mass => &inp.fluid.mass[..],
         };
-        smooth::spread(inp.fluid, weights, inp.fluid_lists, state, scratch);
+        let members = std::mem::take(&mut scratch.members);
+        smooth::spread(inp.fluid, weights, inp.fluid_lists, &members, state, scratch);
+        scratch.members = members;
     }
 }
 

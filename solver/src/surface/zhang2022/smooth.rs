@@ -11,34 +11,36 @@ use rayon::prelude::*;
 
 /// Replaces κ_i by its weighted mean over the fitted interface particles within the fit
 /// radius that the fit goes through (same phase, or every phase) and rescales the force
-/// accordingly (the direction is kept).
+/// accordingly (the direction is kept). Only the fitted members change, so only the members
+/// are passed (in parallel, each mean into `smoothed`).
 pub fn smooth_curvature(
     params: &Params,
     fluid: &Fluid,
     periodic: Periodic,
     grid: &CellGrid,
-    sorted: &[u32],
+    members: &Members,
     state: &mut SurfaceState,
-    tmp: &mut Vec<V2>,
+    smoothed: &mut Vec<f64>,
 ) {
     let Fluid { pos, h, phase, .. } = fluid;
+    let Members { list, sorted } = *members;
     let kappa = &state.kappa;
     let flags = &state.flag;
     let all = params.fit_points == FitPoints::AllPhases;
-    // tmp.x holds the smoothed κ (tmp is a reused V2 buffer).
-    tmp.clear();
-    tmp.resize(kappa.len(), V2::zeros());
-    tmp.par_iter_mut()
-        .enumerate()
-        .with_min_len(64)
-        .for_each(|(i, out)| {
+    let fitted = |j: usize| {
+        matches!(flags[j], Interface::Interface | Interface::FreeSurface) && kappa[j].is_finite()
+    };
+    smoothed.clear();
+    smoothed.resize(list.len(), 0.0);
+    smoothed
+        .par_iter_mut()
+        .zip(list.par_iter())
+        .with_min_len(8)
+        .for_each(|(out, &i)| {
+            let i = i as usize;
             let pbc = periodic; // a local copy: the image test stays out of the pair loop
-            let fitted = |j: usize| {
-                matches!(flags[j], Interface::Interface | Interface::FreeSurface)
-                    && kappa[j].is_finite()
-            };
             if !fitted(i) {
-                out.x = kappa[i];
+                *out = kappa[i];
                 return;
             }
             let rfit = params.fit_radius * h[i];
@@ -64,30 +66,39 @@ pub fn smooth_curvature(
                     }
                 }
             });
-            out.x = s / w;
+            *out = s / w;
         });
-    for i in 0..kappa.len() {
+    for (&k_new, &i) in smoothed.iter().zip(list) {
+        let i = i as usize;
         let k_old = state.kappa[i];
-        let k_new = tmp[i].x;
+        // A straight piece (κ = 0) in a curved neighbourhood keeps no force: its normal is
+        // undefined.
         if k_old.is_finite() && k_old > 0.0 {
             state.accel[i] *= k_new / k_old;
-        } else if k_old == 0.0 && k_new > 0.0 {
-            // A straight piece in a curved neighbourhood keeps no force: its normal is
-            // undefined.
-        }
-        if k_old.is_finite() {
-            state.kappa[i] = if k_old > 0.0 { k_new } else { k_old };
+            state.kappa[i] = k_new;
         }
     }
 }
 
+/// The members of the fit (interface and free-surface particles): in index order, and in
+/// the order of their grid's cells.
+#[derive(Debug, Clone, Copy)]
+pub struct Members<'a> {
+    /// Ascending.
+    pub list: &'a [u32],
+    /// In the grid's order.
+    pub sorted: &'a [u32],
+}
+
 /// Conservative spreading of F_j = m_j a_j: F̃_i = Σ_{j ∈ N(i) ∪ {i}} F_j V_i w_ij / S_j,
 /// S_j = Σ_{k ∈ N(j) ∪ {j}} V_k w_jk (needed, and computed, only where F_j ≠ 0), with V the
-/// particles' `vol` (volumes, or masses for the mass-weighted split).
+/// particles' `vol` (volumes, or masses for the mass-weighted split). Only the members carry
+/// a force (`members`, ascending), and only they and their neighbours receive one.
 pub fn spread(
     fluid: &Fluid,
     vol: &[f64],
     nb: &ChunkedLists,
+    members: &[u32],
     state: &mut SurfaceState,
     scratch: &mut Scratch,
 ) {
@@ -106,12 +117,16 @@ pub fn spread(
         .force
         .extend(state.accel.iter().zip(mass).map(|(a, m)| *a * *m));
     let force = &scratch.force;
+    // S_j of each forced member, in the order of `members`, then into its row.
+    scratch.member_values.clear();
+    scratch.member_values.resize(members.len(), 0.0);
     scratch
-        .spread_norm
+        .member_values
         .par_iter_mut()
-        .enumerate()
-        .with_min_len(256)
-        .for_each(|(j, s)| {
+        .zip(members.par_iter())
+        .with_min_len(16)
+        .for_each(|(s, &j)| {
+            let j = j as usize;
             let pbc = per; // a local copy: the image test stays out of the pair loop
             if force[j] == V2::zeros() {
                 return;
@@ -124,27 +139,36 @@ pub fn spread(
             }
             *s = acc;
         });
-    // Only a forced particle and its neighbours receive force (the lists are symmetric):
-    // the others keep a zero acceleration without a pass over their lists.
+    for (&s, &j) in scratch.member_values.iter().zip(members) {
+        scratch.spread_norm[j as usize] = s;
+    }
+    // Only a forced particle and its neighbours receive force (the lists are symmetric);
+    // every other particle's acceleration is zero.
     scratch.near.clear();
     scratch.near.resize(n, false);
-    for j in (0..n).filter(|&j| force[j] != V2::zeros()) {
-        scratch.near[j] = true;
-        for &k in nb.get(j) {
-            scratch.near[k as usize] = true;
+    for &j in members {
+        let j = j as usize;
+        if force[j] != V2::zeros() {
+            scratch.near[j] = true;
+            for &k in nb.get(j) {
+                scratch.near[k as usize] = true;
+            }
         }
     }
-    let (norm, near) = (&scratch.spread_norm, &scratch.near);
-    state
-        .accel
+    scratch.near_list.clear();
+    scratch
+        .near_list
+        .extend((0..n as u32).filter(|&i| scratch.near[i as usize]));
+    let norm = &scratch.spread_norm;
+    scratch.near_accel.clear();
+    scratch.near_accel.resize(scratch.near_list.len(), V2::zeros());
+    scratch
+        .near_accel
         .par_iter_mut()
-        .enumerate()
-        .with_min_len(256)
-        .for_each(|(i, a)| {
-            if !near[i] {
-                *a = V2::zeros();
-                return;
-            }
+        .zip(scratch.near_list.par_iter())
+        .with_min_len(32)
+        .for_each(|(a, &i)| {
+            let i = i as usize;
             let pbc = per; // a local copy: the image test stays out of the pair loop
             let vi = vol[i];
             let mut f = if force[i] != V2::zeros() {
@@ -161,4 +185,8 @@ pub fn spread(
             }
             *a = f / mass[i];
         });
+    state.accel.fill(V2::zeros());
+    for (&a, &i) in scratch.near_accel.iter().zip(&scratch.near_list) {
+        state.accel[i as usize] = a;
+    }
 }
