@@ -11,6 +11,7 @@ pub mod scorecard;
 
 use crate::results::{write_atomic, CaseResult, Status, Summary};
 use html::{checks_table, esc, num, outcome_html, page_head, status_name};
+use rayon::prelude::*;
 use scorecard::in_scorecard;
 use std::fmt::Write;
 use std::path::Path;
@@ -46,12 +47,14 @@ pub fn write(dir: &Path, results: &[CaseResult]) -> std::io::Result<()> {
     };
     let json = serde_json::to_string_pretty(&summary).map_err(std::io::Error::other)?;
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
-    for c in results {
+    // Each case page and its plots are independent of the others.
+    results.par_iter().try_for_each(|c| {
         let case_dir = dir.join(&c.case);
         if case_dir.is_dir() {
             case_page::write(&case_dir, c)?;
         }
-    }
+        Ok::<(), std::io::Error>(())
+    })?;
     if results.iter().any(|c| in_scorecard(&c.case)) {
         write_atomic(
             &dir.join("scorecard.html"),

@@ -357,7 +357,14 @@ pub fn compute<K: Kernel>(
             Split::Mass => &inp.fluid.mass[..],
         };
         let members = std::mem::take(&mut scratch.members);
-        smooth::spread(inp.fluid, weights, inp.fluid_lists, &members, state, scratch);
+        smooth::spread(
+            inp.fluid,
+            weights,
+            inp.fluid_lists,
+            &members,
+            state,
+            scratch,
+        );
         scratch.members = members;
     }
 }

@@ -161,7 +161,9 @@ pub fn spread(
         .extend((0..n as u32).filter(|&i| scratch.near[i as usize]));
     let norm = &scratch.spread_norm;
     scratch.near_accel.clear();
-    scratch.near_accel.resize(scratch.near_list.len(), V2::zeros());
+    scratch
+        .near_accel
+        .resize(scratch.near_list.len(), V2::zeros());
     scratch
         .near_accel
         .par_iter_mut()
