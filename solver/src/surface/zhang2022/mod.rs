@@ -356,16 +356,7 @@ pub fn compute<K: Kernel>(
             Split::Volume => inp.volume,
             Split::Mass => &inp.fluid.mass[..],
         };
-        let members = std::mem::take(&mut scratch.members);
-        smooth::spread(
-            inp.fluid,
-            weights,
-            inp.fluid_lists,
-            &members,
-            state,
-            scratch,
-        );
-        scratch.members = members;
+        smooth::spread(inp.fluid, weights, inp.fluid_lists, state, scratch);
     }
 }
 

@@ -93,15 +93,15 @@ pub struct Members<'a> {
 /// Conservative spreading of F_j = m_j a_j: F̃_i = Σ_{j ∈ N(i) ∪ {i}} F_j V_i w_ij / S_j,
 /// S_j = Σ_{k ∈ N(j) ∪ {j}} V_k w_jk (needed, and computed, only where F_j ≠ 0), with V the
 /// particles' `vol` (volumes, or masses for the mass-weighted split). Only the members carry
-/// a force (`members`, ascending), and only they and their neighbours receive one.
+/// a force (`scratch.members`, ascending), and only they and their neighbours receive one.
 pub fn spread(
     fluid: &Fluid,
     vol: &[f64],
     nb: &ChunkedLists,
-    members: &[u32],
     state: &mut SurfaceState,
     scratch: &mut Scratch,
 ) {
+    let members = &scratch.members[..];
     let n = fluid.len();
     let per = nb.periodic();
     let Fluid { pos, mass, h, .. } = fluid;
@@ -139,14 +139,14 @@ pub fn spread(
             }
             *s = acc;
         });
-    for (&s, &j) in scratch.member_values.iter().zip(members) {
+    for (&s, &j) in scratch.member_values.iter().zip(&scratch.members) {
         scratch.spread_norm[j as usize] = s;
     }
     // Only a forced particle and its neighbours receive force (the lists are symmetric);
     // every other particle's acceleration is zero.
     scratch.near.clear();
     scratch.near.resize(n, false);
-    for &j in members {
+    for &j in &scratch.members {
         let j = j as usize;
         if force[j] != V2::zeros() {
             scratch.near[j] = true;
