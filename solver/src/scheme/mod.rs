@@ -123,6 +123,21 @@ pub struct StageSeconds {
 }
 
 impl StageSeconds {
+    /// Every stage with a name for people, in the order of a step.
+    pub fn named(&self) -> [(&'static str, f64); 9] {
+        [
+            ("limits and health", self.limits_and_health),
+            ("integrator", self.integrate),
+            ("sort", self.sort),
+            ("neighbour lists", self.neighbours),
+            ("EOS and walls", self.eos_and_walls),
+            ("surface tension", self.surface_tension),
+            ("strain rate", self.strain_rate),
+            ("forces", self.forces),
+            ("shifting", self.shifting),
+        ]
+    }
+
     /// The stages of [`Simulation::compute_derivatives`], summed.
     pub fn derivatives(&self) -> f64 {
         self.sort

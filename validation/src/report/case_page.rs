@@ -355,17 +355,7 @@ fn stages_html(r: &CaseResult) -> String {
     let Some(st) = r.stage_seconds else {
         return String::new();
     };
-    let mut stages = [
-        ("surface tension", st.surface_tension),
-        ("forces", st.forces),
-        ("neighbour lists", st.neighbours),
-        ("EOS and walls", st.eos_and_walls),
-        ("strain rate", st.strain_rate),
-        ("shifting", st.shifting),
-        ("sort", st.sort),
-        ("limits and health", st.limits_and_health),
-        ("integrator", st.integrate),
-    ];
+    let mut stages = st.named();
     let total: f64 = stages.iter().map(|s| s.1).sum();
     if total <= 0.0 {
         return String::new();

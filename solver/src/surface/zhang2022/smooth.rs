@@ -139,14 +139,14 @@ pub fn spread(
             }
             *s = acc;
         });
-    for (&s, &j) in scratch.member_values.iter().zip(&scratch.members) {
+    for (&s, &j) in scratch.member_values.iter().zip(members) {
         scratch.spread_norm[j as usize] = s;
     }
     // Only a forced particle and its neighbours receive force (the lists are symmetric);
     // every other particle's acceleration is zero.
     scratch.near.clear();
     scratch.near.resize(n, false);
-    for &j in &scratch.members {
+    for &j in members {
         let j = j as usize;
         if force[j] != V2::zeros() {
             scratch.near[j] = true;
