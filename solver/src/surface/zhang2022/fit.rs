@@ -61,6 +61,16 @@ pub fn sort_members(
     scratch
         .sorted
         .extend(scratch.perm.iter().map(|&k| scratch.members[k as usize]));
+    // The stencils read the members' positions and phases in the grid's order: from
+    // contiguous columns rather than by particle index.
+    scratch.sorted_pos.clear();
+    scratch
+        .sorted_pos
+        .extend(scratch.sorted.iter().map(|&j| pos[j as usize]));
+    scratch.sorted_phase.clear();
+    scratch
+        .sorted_phase
+        .extend(scratch.sorted.iter().map(|&j| fluid.phase[j as usize]));
     true
 }
 
@@ -73,33 +83,65 @@ pub struct Fitted {
     accel: V2,
 }
 
+/// r² below which a member is in the stencil of a particle with fit radius `rfit`: a little
+/// above r_fit² (by far more than the roundings of r², √ and r_fit²), so that the fit
+/// (r² < r_fit²) and the curvature smoothing (r < r_fit) each take their own test on the
+/// same candidates.
+#[inline(always)]
+pub(super) fn stencil_bound(rfit: f64) -> f64 {
+    rfit * rfit * (1.0 + 1e-12)
+}
+
+/// Lists the stencil of each member (in the order of `scratch.members`) into
+/// `scratch.stencils`: the members j ≠ i the fit goes through (of i's phase, or of every
+/// phase) within [`stencil_bound`] of i, in the grid's order. The fit and the smoothing
+/// read it instead of searching the grid each.
+pub fn stencils(params: &Params, fluid: &Fluid, periodic: Periodic, scratch: &mut Scratch) {
+    let members = Members {
+        grid: &scratch.grid,
+        sorted: &scratch.sorted,
+        sorted_pos: &scratch.sorted_pos,
+        sorted_phase: &scratch.sorted_phase,
+        periodic,
+        all_phases: params.fit_points == FitPoints::AllPhases,
+    };
+    let list = &scratch.members;
+    let (pos, h, phase) = (&fluid.pos, &fluid.h, &fluid.phase);
+    scratch.stencils.build(list.len(), |k, out| {
+        let i = list[k] as usize;
+        let bound = stencil_bound(params.fit_radius * h[i]);
+        members.visit(i, pos[i], phase[i], bound, |j| out.push(j));
+    });
+}
+
 /// Fits every interface and free-surface particle: κ, n, ℓ and f_S/ρ in `state`; κ = NaN
 /// where there are too few points or the fit is degenerate. The members are fitted in
 /// parallel (each into `scratch.fitted`), then written to their rows.
 pub fn fit(params: &Params, inp: &Inputs, scratch: &mut Scratch, state: &mut SurfaceState) {
     let flags = &state.flag;
-    let members = Members {
-        fluid: inp.fluid,
-        grid: &scratch.grid,
-        sorted: &scratch.sorted,
-        periodic: inp.fluid_lists.periodic(),
-        all_phases: params.fit_points == FitPoints::AllPhases,
-    };
+    let periodic = inp.fluid_lists.periodic();
     let (lighter, other_rho) = (&scratch.lighter, &scratch.other_rho);
+    let stencils = &scratch.stencils;
     scratch.fitted.clear();
     scratch.fitted.resize(scratch.members.len(), None);
     scratch
         .fitted
         .par_iter_mut()
         .zip(scratch.members.par_iter())
+        .enumerate()
         .with_min_len(8)
-        .for_each(|(out, &i)| {
+        .for_each(|(k, (out, &i))| {
             let i = i as usize;
             let sides = Sides {
                 light: lighter[i],
                 other_rho: other_rho[i],
             };
-            *out = fit_one(params, &members, inp.volume, &sides, flags[i], i);
+            let stencil = Stencil {
+                fluid: inp.fluid,
+                periodic,
+                members: stencils.get(k),
+            };
+            *out = fit_one(params, &stencil, inp.volume, &sides, flags[i], i);
         });
     for (f, &i) in scratch.fitted.iter().zip(&scratch.members) {
         let i = i as usize;
@@ -117,33 +159,44 @@ pub fn fit(params: &Params, inp: &Inputs, scratch: &mut Scratch, state: &mut Sur
 
 /// The interface particles on their grid.
 struct Members<'a> {
-    fluid: &'a Fluid,
     grid: &'a CellGrid,
     periodic: Periodic,
     sorted: &'a [u32],
+    /// Their positions, in the grid's order.
+    sorted_pos: &'a [V2],
+    /// Their phases, in the grid's order.
+    sorted_phase: &'a [u8],
     /// Whether the fit goes through the other phases' interface particles too.
     all_phases: bool,
 }
 
 impl Members<'_> {
-    /// Calls `f(j, x_j − x_i, same phase)` for the interface particles j ≠ i within `rfit`
-    /// of i that the fit goes through, in the grid's order.
-    fn visit(&self, i: usize, rfit: f64, mut f: impl FnMut(usize, V2, bool)) {
-        let Fluid { pos, phase, .. } = self.fluid;
-        let (xi, phi, per, all) = (pos[i], phase[i], self.periodic, self.all_phases);
+    /// Calls `f(j)` for the members j ≠ i (at `xi`, of phase `phi`) that the fit goes
+    /// through with |x_j − x_i|² < `bound`, in the grid's order.
+    fn visit(&self, i: usize, xi: V2, phi: u8, bound: f64, mut f: impl FnMut(u32)) {
+        let (per, all) = (self.periodic, self.all_phases);
         self.grid.for_each_candidate_range(xi, |range| {
-            for k in range {
-                let j = self.sorted[k] as usize;
-                let same = phase[j] == phi;
-                if j != i && (same || all) {
-                    let d = per.image(pos[j] - xi);
-                    if d.norm_squared() < rfit * rfit {
-                        f(j, d, same);
-                    }
+            let (xs, phs) = (
+                &self.sorted_pos[range.clone()],
+                &self.sorted_phase[range.clone()],
+            );
+            for ((&xj, &phj), &j) in xs.iter().zip(phs).zip(&self.sorted[range]) {
+                if (phj == phi || all)
+                    && per.image(xj - xi).norm_squared() < bound
+                    && j as usize != i
+                {
+                    f(j);
                 }
             }
         });
     }
+}
+
+/// A member's stencil ([`stencils`]) with what the fit reads of it.
+struct Stencil<'a> {
+    fluid: &'a Fluid,
+    periodic: Periodic,
+    members: &'a [u32],
 }
 
 /// A point of a particle's fit: the member j, x_j − x_i, whether j is of i's phase, and the
@@ -169,25 +222,32 @@ struct Sides {
     other_rho: f64,
 }
 
-/// The fit of particle i (flag `fl`, the other side `sides`), or None.
+/// The fit of particle i (flag `fl`, the other side `sides`) through its stencil, or None.
 fn fit_one(
     params: &Params,
-    members: &Members,
+    stencil: &Stencil,
     vol: &[f64],
     sides: &Sides,
     fl: Interface,
     i: usize,
 ) -> Option<Fitted> {
-    let hi = members.fluid.h[i];
-    let rfit = params.fit_radius * hi;
+    let Fluid { pos, h, phase, .. } = stencil.fluid;
+    let (xi, phi, per) = (pos[i], phase[i], stencil.periodic);
+    let rfit = params.fit_radius * h[i];
+    let rfit2 = rfit * rfit;
     POINTS.with_borrow_mut(|points| {
         points.clear();
-        // The fit weight (1 − (r/r_fit)²)².
-        members.visit(i, rfit, |j, d, same| {
-            let w = weight(d.norm() / rfit);
-            points.push(Point { j, d, same, w });
-        });
-        fit_points(params, members.fluid, vol, sides, fl, i, points)
+        for &j in stencil.members {
+            let j = j as usize;
+            let d = per.image(pos[j] - xi);
+            if d.norm_squared() < rfit2 {
+                // The fit weight (1 − (r/r_fit)²)².
+                let w = weight(d.norm() / rfit);
+                let same = phase[j] == phi;
+                points.push(Point { j, d, same, w });
+            }
+        }
+        fit_points(params, stencil.fluid, vol, sides, fl, i, points)
     })
 }
 

@@ -282,6 +282,11 @@ pub struct Scratch {
     members: Vec<u32>,
     member_pos: Vec<V2>,
     sorted: Vec<u32>,
+    /// The members' positions and phases in the order of `sorted`.
+    sorted_pos: Vec<V2>,
+    sorted_phase: Vec<u8>,
+    /// Each member's stencil, in the order of `members` ([`fit::stencils`]).
+    stencils: crate::neighbours::ChunkedLists,
     /// Each member's fit, in the order of `members`.
     fitted: Vec<Option<fit::Fitted>>,
     /// A value per member, in the order of `members`: the smoothed κ (1/m), then the
@@ -327,17 +332,17 @@ pub fn compute<K: Kernel>(
     if !fit::sort_members(params, inp.fluid, periodic, &state.flag, scratch) {
         return;
     }
+    fit::stencils(params, inp.fluid, periodic, scratch);
     fit::fit(params, inp, scratch, state);
     if params.smooth_curvature {
         let members = smooth::Members {
             list: &scratch.members,
-            sorted: &scratch.sorted,
+            stencils: &scratch.stencils,
         };
         smooth::smooth_curvature(
             params,
             inp.fluid,
             periodic,
-            &scratch.grid,
             &members,
             state,
             &mut scratch.member_values,

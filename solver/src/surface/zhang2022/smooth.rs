@@ -2,8 +2,9 @@
 //! interface particles) and the spreading of Section 5 (each particle's force distributed
 //! conservatively over its neighbours).
 
-use super::{weight, weight_sq, FitPoints, Params, Scratch};
-use crate::neighbours::{CellGrid, ChunkedLists};
+use super::fit::stencil_bound;
+use super::{weight, weight_sq, Params, Scratch};
+use crate::neighbours::ChunkedLists;
 use crate::particles::{Fluid, V2};
 use crate::periodic::Periodic;
 use crate::surface::{Interface, SurfaceState};
@@ -17,16 +18,14 @@ pub fn smooth_curvature(
     params: &Params,
     fluid: &Fluid,
     periodic: Periodic,
-    grid: &CellGrid,
     members: &Members,
     state: &mut SurfaceState,
     smoothed: &mut Vec<f64>,
 ) {
-    let Fluid { pos, h, phase, .. } = fluid;
-    let Members { list, sorted } = *members;
+    let Fluid { pos, h, .. } = fluid;
+    let Members { list, stencils } = *members;
     let kappa = &state.kappa;
     let flags = &state.flag;
-    let all = params.fit_points == FitPoints::AllPhases;
     let fitted = |j: usize| {
         matches!(flags[j], Interface::Interface | Interface::FreeSurface) && kappa[j].is_finite()
     };
@@ -35,8 +34,9 @@ pub fn smooth_curvature(
     smoothed
         .par_iter_mut()
         .zip(list.par_iter())
+        .enumerate()
         .with_min_len(8)
-        .for_each(|(out, &i)| {
+        .for_each(|(k, (out, &i))| {
             let i = i as usize;
             let pbc = periodic; // a local copy: the image test stays out of the pair loop
             if !fitted(i) {
@@ -44,28 +44,23 @@ pub fn smooth_curvature(
                 return;
             }
             let rfit = params.fit_radius * h[i];
-            // A bound on r² a little above r_fit² (by far more than the roundings of r²,
-            // √ and r_fit²), so the square root is taken only near the stencil; r < r_fit
-            // decides.
-            let r2_bound = rfit * rfit * (1.0 + 1e-12);
+            // The square root is taken only near the stencil's edge; r < r_fit decides.
+            let r2_bound = stencil_bound(rfit);
             let (mut s, mut w) = (kappa[i], 1.0);
-            grid.for_each_candidate_range(pos[i], |range| {
-                for k in range {
-                    let j = sorted[k] as usize;
-                    if j != i && (all || phase[j] == phase[i]) && fitted(j) {
-                        let r2 = pbc.image(pos[j] - pos[i]).norm_squared();
-                        if r2 >= r2_bound {
-                            continue;
-                        }
-                        let r = r2.sqrt();
-                        if r < rfit {
-                            let wj = weight(r / rfit);
-                            s += wj * kappa[j];
-                            w += wj;
-                        }
-                    }
+            let xi = pos[i];
+            for &j in stencils.get(k) {
+                let j = j as usize;
+                let r2 = pbc.image(pos[j] - xi).norm_squared();
+                if r2 >= r2_bound || !fitted(j) {
+                    continue;
                 }
-            });
+                let r = r2.sqrt();
+                if r < rfit {
+                    let wj = weight(r / rfit);
+                    s += wj * kappa[j];
+                    w += wj;
+                }
+            }
             *out = s / w;
         });
     for (&k_new, &i) in smoothed.iter().zip(list) {
@@ -80,14 +75,13 @@ pub fn smooth_curvature(
     }
 }
 
-/// The members of the fit (interface and free-surface particles): in index order, and in
-/// the order of their grid's cells.
+/// The members of the fit (interface and free-surface particles) and their stencils.
 #[derive(Debug, Clone, Copy)]
 pub struct Members<'a> {
     /// Ascending.
     pub list: &'a [u32],
-    /// In the grid's order.
-    pub sorted: &'a [u32],
+    /// The stencil of each, in the order of `list` ([`super::fit::stencils`]).
+    pub stencils: &'a ChunkedLists,
 }
 
 /// Conservative spreading of F_j = m_j a_j: F̃_i = Σ_{j ∈ N(i) ∪ {i}} F_j V_i w_ij / S_j,
