@@ -43,6 +43,8 @@ struct PairCols<'a> {
     correction: &'a [Sym2],
     /// The Morris term's pair viscosity is 4μ_iμ_j/(μ_i + μ_j) instead of μ_i + μ_j.
     harmonic: bool,
+    /// Whether the δ-SPH term is on (δ > 0).
+    diffusion: bool,
     /// The periodic axes: pair separations by their minimum image.
     periodic: Periodic,
 }
@@ -122,14 +124,16 @@ impl PairCols<'_> {
 /// each pair computed once ([`crate::scatter`]): j's share is added to `out[j − i]` and i's
 /// returned, as [a_x, a_y, Σ V_j v_ij·∇W_ij, δ-SPH sum]. With the Hu & Adams pressure term
 /// when `HU_ADAMS` (else the paper's p/ρ² form) and the Eq. 5 viscous stress when
-/// `STRAIN_VISCOSITY` (else Morris et al. 1997); Monaghan's artificial viscosity and the
-/// δ-SPH term of Fourtakas et al. 2019 are always summed (they vanish with α = 0 and δ = 0).
-/// `UNIFORM_H`: every h is the same. `RENORMALISED`: δ-SPH with the renormalised density
-/// gradients (Antuono et al. 2010) instead of the linearised hydrostatic correction.
-/// `CORRECTED`: the gradient g is ½(L_i + L_j) ∇_iW_ij (Bonet & Lok 1999), still
-/// antisymmetric in (i, j); the r·∇W of the Laplacian forms stays uncorrected.
-/// Monomorphic in the choices, so the pair loop tests no option: its only data-dependent branch is the same-phase test of δ-SPH (the
-/// approaching-pair test is a `min`), besides the bounds checks.
+/// `STRAIN_VISCOSITY` (else Morris et al. 1997); Monaghan's artificial viscosity where α > 0
+/// and the δ-SPH term of Fourtakas et al. 2019 where δ > 0 (with α = 0 or δ = 0 the terms
+/// would be exact zeros, and leaving them out changes no sum: an accumulator that starts at
+/// +0 never holds −0). `UNIFORM_H`: every h is the same. `RENORMALISED`: δ-SPH with the
+/// renormalised density gradients (Antuono et al. 2010) instead of the linearised
+/// hydrostatic correction. `CORRECTED`: the gradient g is ½(L_i + L_j) ∇_iW_ij (Bonet & Lok
+/// 1999), still antisymmetric in (i, j); the r·∇W of the Laplacian forms stays uncorrected.
+/// Monomorphic in these choices; the two switches are loop-invariant branches. Its only
+/// data-dependent branch is the same-phase test of δ-SPH (the approaching-pair test is a
+/// `min`), besides the bounds checks.
 ///
 /// With r = x_i − x_j, v = v_i − v_j and g = ∇_i W_ij = r F_ij (∇_j W_ji = −g), every term
 /// is a pair factor symmetric in (i, j) times g or v and a factor of the other side:
@@ -187,8 +191,12 @@ fn fluid_pairs<
         d = vj.mul_add(vg, d);
         let dj = me.vol * vg;
         // Monaghan's Π_ij (approaching pairs only).
-        let vr = vx.mul_add(rx, vy * ry).min(0.0);
-        let pi_ij = -c.alpha * (me.c + c.c[j]) * (hij * vr * inv_den) * inv_rho_sum;
+        let pi_ij = if c.alpha != 0.0 {
+            let vr = vx.mul_add(rx, vy * ry).min(0.0);
+            -c.alpha * (me.c + c.c[j]) * (hij * vr * inv_den) * inv_rho_sum
+        } else {
+            0.0
+        };
         let (mut ajx, mut ajy) = (0.0, 0.0);
         if STRAIN_VISCOSITY || !HU_ADAMS {
             // The stress part, S·g with S = σ_i + σ_j (− Π_ij I in the paper's form).
@@ -237,7 +245,7 @@ fn fluid_pairs<
             ajy = (-me.m).mul_add(ky, ajy);
         }
         let mut fj = 0.0;
-        if phj == me.phase {
+        if c.diffusion && phj == me.phase {
             // The part of ρ_j − ρ_i that diffusion leaves alone; same phase only: with the
             // renormalised gradients ½(⟨∇ρ⟩_i + ⟨∇ρ⟩_j)·(x_j − x_i) (Antuono et al. 2010),
             // else the hydrostatic part, linearised (Fourtakas et al. 2019): ρ0 g·(x_j −
@@ -330,6 +338,7 @@ pub fn compute<K: Kernel>(
             &[]
         },
         harmonic: s.harmonic_viscosity,
+        diffusion: s.density_diffusion != 0.0,
         periodic: inp.fluid_lists.periodic(),
     };
     fluid_pass(s, &cols, inp.fluid_lists, pair_sums);
