@@ -321,6 +321,9 @@ pub struct Csr {
     pub(crate) idx: Vec<u32>,
     /// One value per pair, or none.
     pub(crate) val: Vec<f64>,
+    /// Per particle, how many of its neighbours come before it (j < i), where the builder
+    /// noted it; empty otherwise.
+    pub(crate) split: Vec<u32>,
 }
 
 impl Csr {
@@ -329,6 +332,7 @@ impl Csr {
         self.offsets.clear();
         self.idx.clear();
         self.val.clear();
+        self.split.clear();
         self.offsets.push(0);
     }
 
@@ -372,12 +376,27 @@ impl ChunkedLists {
     /// Rebuilds the lists: `fill(i, out)` appends the neighbours of particle i to `out`.
     /// Buffers are reused, so after the first steps no allocation happens.
     pub fn build(&mut self, n: usize, fill: impl Fn(usize, &mut Vec<u32>) + Sync) {
+        self.build_noting(n, false, fill);
+    }
+
+    /// [`ChunkedLists::build`] for lists of particles of one set, each filled in ascending
+    /// order, noting where each list passes its own particle ([`ChunkedLists::later_with`]).
+    pub fn build_ascending(&mut self, n: usize, fill: impl Fn(usize, &mut Vec<u32>) + Sync) {
+        self.build_noting(n, true, fill);
+    }
+
+    fn build_noting(&mut self, n: usize, split: bool, fill: impl Fn(usize, &mut Vec<u32>) + Sync) {
         self.chunks_for(n, CHUNK, false)
             .par_iter_mut()
             .enumerate()
             .for_each(|(c, csr)| {
                 for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                    let start = csr.idx.len();
                     fill(i, &mut csr.idx);
+                    if split {
+                        let k = csr.idx[start..].partition_point(|&j| (j as usize) < i);
+                        csr.split.push(k as u32);
+                    }
                     csr.end_particle();
                 }
             });
@@ -436,6 +455,40 @@ impl ChunkedLists {
         let l = i % self.chunk;
         let r = csr.offsets[l] as usize..csr.offsets[l + 1] as usize;
         (&csr.idx[r.clone()], csr.val.get(r).unwrap_or(&[]))
+    }
+
+    /// The neighbours j > i of particle i (a list is ascending, so they are its suffix) and
+    /// their values, as [`ChunkedLists::get_with`] gives them: from the split the builder
+    /// noted, else found by bisection.
+    #[inline(always)]
+    pub fn later_with(&self, i: usize) -> (&[u32], &[f64]) {
+        let csr = &self.chunks[i / self.chunk];
+        let l = i % self.chunk;
+        let (a, b) = (csr.offsets[l] as usize, csr.offsets[l + 1] as usize);
+        let idx = &csr.idx[a..b];
+        let k = if self.later_only {
+            0
+        } else {
+            match csr.split.get(l) {
+                Some(&k) => k as usize,
+                None => idx.partition_point(|&j| (j as usize) < i),
+            }
+        };
+        (&idx[k..], csr.val.get(a + k..b).unwrap_or(&[]))
+    }
+
+    /// The neighbours of particle i split into those before it (j < i) and after it (j > i),
+    /// with the split the builder noted, else found by bisection.
+    #[inline(always)]
+    pub fn split_at_self(&self, i: usize) -> (&[u32], &[u32]) {
+        let csr = &self.chunks[i / self.chunk];
+        let l = i % self.chunk;
+        let idx = &csr.idx[csr.offsets[l] as usize..csr.offsets[l + 1] as usize];
+        let k = match csr.split.get(l) {
+            Some(&k) => k as usize,
+            None => idx.partition_point(|&j| (j as usize) < i),
+        };
+        idx.split_at(k)
     }
 
     /// Number of particles the lists were built for.

@@ -227,6 +227,34 @@ fn a_full_periodic_lattice_has_full_neighbourhoods() {
     assert!(worst < 1e-9, "a lattice at rest gets |a| up to {worst}");
 }
 
+/// The search notes where each list passes its particle; through periodic sides (up to
+/// nine ranges of cells, wrapped round) the later neighbours it gives are still the suffix
+/// with j > i, with and without reused lists.
+#[test]
+fn the_noted_split_of_each_list_holds_through_periodic_sides() {
+    for extra in ["neighbour_skin = 0.0", "neighbour_skin = 0.3"] {
+        for walls_y in [false, true] {
+            let physics = r#"surface_tension = { model = "zhang2022", sigma = 0.5 }"#;
+            let mut sim = Simulation::new(&case(walls_y, physics, extra)).unwrap();
+            disorder(&mut sim, 9);
+            for step in 0..6 {
+                sim.compute_derivatives();
+                let nb = sim.fluid_neighbours();
+                assert!(!nb.later_only());
+                for i in 0..sim.n_fluid() {
+                    let (js, vals) = nb.get_with(i);
+                    let k = js.partition_point(|&j| (j as usize) < i);
+                    let (later, later_vals) = nb.later_with(i);
+                    let what = format!("[{extra}], walls {walls_y}, step {step}, particle {i}");
+                    assert_eq!(later, &js[k..], "{what}");
+                    assert_eq!(later_vals, &vals[k..], "{what}");
+                }
+                sim.step().unwrap();
+            }
+        }
+    }
+}
+
 #[test]
 fn momentum_is_conserved_in_a_periodic_box() {
     for physics in [

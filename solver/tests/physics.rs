@@ -381,6 +381,40 @@ fn fused_search_equals_brute_force_and_the_kernel() {
     }
 }
 
+/// Where each list passes its own particle, as the search notes it: the later neighbours
+/// that [`ChunkedLists::later_with`] gives (what the symmetric force pass reads) are the
+/// suffix with j > i, found here by bisection, with their values; for whole and half lists,
+/// fixed and variable h, with and without reused lists, before and after particles move.
+///
+/// [`ChunkedLists::later_with`]: solver::neighbours::ChunkedLists::later_with
+#[test]
+fn the_noted_split_of_each_list_is_where_it_passes_its_particle() {
+    use rand::{Rng, SeedableRng};
+    for (variable, whole) in [(false, false), (true, false), (false, true), (true, true)] {
+        for skin in [0.0, 0.3] {
+            let mut case = lists_block(KernelKind::WendlandC2, variable, whole);
+            case.numerics.neighbour_skin = skin;
+            let mut sim = Simulation::new(&case).unwrap();
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+            for v in sim.fluid.vel.iter_mut() {
+                *v = V2::new(rng.gen_range(-0.5..0.5), rng.gen_range(-0.5..0.5));
+            }
+            for step in 0..12 {
+                let nb = sim.fluid_neighbours();
+                for i in 0..sim.n_fluid() {
+                    let (js, vals) = nb.get_with(i);
+                    let k = js.partition_point(|&j| (j as usize) < i);
+                    let (later, later_vals) = nb.later_with(i);
+                    let what = format!("variable {variable}, whole {whole}, skin {skin}, step {step}, particle {i}");
+                    assert_eq!(later, &js[k..], "{what}");
+                    assert_eq!(later_vals, &vals[k..], "{what}");
+                }
+                sim.step().unwrap();
+            }
+        }
+    }
+}
+
 /// Reused lists (`numerics.neighbour_skin`): at every step, between and across rebuilds,
 /// the filtered lists equal brute force at the current positions (whole lists and the later
 /// neighbours only, fixed and variable h), with the kernel's values; the rates stay within

@@ -385,17 +385,8 @@ fn fluid_pass(s: &Settings, cols: &PairCols, nb: &ChunkedLists, pair_sums: &mut 
     let (form, visc, uniform) = (s.pressure_form, s.viscosity, s.h_uniform.is_some());
     let (renormalised, corrected) = (s.renormalised_diffusion, s.kernel_correction);
     // Lists are in increasing index order, so the pairs with j > i are a suffix (all of
-    // it when the lists hold only the later neighbours).
-    let later_only = nb.later_only();
-    let later = |i: usize| {
-        let (neighbours, grad_factors) = nb.get_with(i);
-        let k = if later_only {
-            0
-        } else {
-            neighbours.partition_point(|&j| (j as usize) < i)
-        };
-        (&neighbours[k..], &grad_factors[k..])
-    };
+    // it when the lists hold only the later neighbours), which the search noted.
+    let later = |i: usize| nb.later_with(i);
     pair_sums.run(
         cols.pos.len(),
         |i| nb.get(i).last().map_or(i, |&j| (j as usize).max(i)),

@@ -116,7 +116,7 @@ pub fn build_candidates(s: &Settings, r: &mut Reuse, walls: &WallParticles) {
     let (grid, perm) = (&*grid, &perm[..]);
     let later_only = s.later_only;
     fluid.set_periodic(per);
-    fluid.build(pos.len(), |i, out| {
+    fluid.build_ascending(pos.len(), |i, out| {
         let (xi, start) = (pos[i], out.len());
         grid.for_each_candidate_range(xi, |range| {
             for &j in &perm[range] {

@@ -110,6 +110,8 @@ pub fn fluid_lists<K: Kernel>(
         // With one h for all (the usual case) the support test needs no load of h_j.
         let uniform = h_uniform == Some(hi);
         let s2 = 4.0 * hi * hi;
+        // Where the list passes i: the earlier neighbours are all pushed before the later.
+        let (start, mut split) = (csr.idx.len(), 0);
         // Σ_j V_j (v_j − v_i) ⊗ ∇W_ij as [xx, xy, yx, yy]; Eq. 5 is formed from it later.
         let (mut axx, mut axy, mut ayx, mut ayy) = (0.0, 0.0, 0.0, 0.0);
         // `$periodic` is a literal, so the loop without periodic sides has no image step.
@@ -156,8 +158,7 @@ pub fn fluid_lists<K: Kernel>(
             };
         }
         if let Some(c) = cand {
-            let list = c.get(i);
-            let (early, late) = list.split_at(list.partition_point(|&j| (j as usize) < i));
+            let (early, late) = c.split_at_self(i);
             let (early, late) = (
                 early.iter().map(|&j| j as usize),
                 late.iter().map(|&j| j as usize),
@@ -165,11 +166,13 @@ pub fn fluid_lists<K: Kernel>(
             if per.any() {
                 if !later_only {
                     scan!(early, false, true);
+                    split = csr.idx.len() - start;
                 }
                 scan!(late, true, true);
             } else {
                 if !later_only {
                     scan!(early, false, false);
+                    split = csr.idx.len() - start;
                 }
                 scan!(late, true, false);
             }
@@ -177,8 +180,9 @@ pub fn fluid_lists<K: Kernel>(
             // Up to nine ranges in increasing order, wrapped round the periodic axes.
             let (ranges, k) = grid.periodic_ranges(xi);
             for &(a, b) in &ranges[..k] {
-                if !later_only {
+                if !later_only && a < i {
                     scan!(a..b.min(i), false, true);
+                    split = csr.idx.len() - start;
                 }
                 scan!(a.max(i + 1)..b, true, true);
             }
@@ -187,10 +191,12 @@ pub fn fluid_lists<K: Kernel>(
             if !later_only {
                 scan!(below.0..below.1, false, false);
                 scan!(own.0..i, false, false);
+                split = csr.idx.len() - start;
             }
             scan!(i + 1..own.1, true, false);
             scan!(above.0..above.1, true, false);
         }
+        csr.split.push(split as u32);
         csr.end_particle();
         [axx, axy, ayx, ayy]
     });
