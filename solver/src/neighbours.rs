@@ -462,33 +462,34 @@ impl ChunkedLists {
     /// noted, else found by bisection.
     #[inline(always)]
     pub fn later_with(&self, i: usize) -> (&[u32], &[f64]) {
-        let csr = &self.chunks[i / self.chunk];
-        let l = i % self.chunk;
-        let (a, b) = (csr.offsets[l] as usize, csr.offsets[l + 1] as usize);
-        let idx = &csr.idx[a..b];
-        let k = if self.later_only {
-            0
-        } else {
-            match csr.split.get(l) {
-                Some(&k) => k as usize,
-                None => idx.partition_point(|&j| (j as usize) < i),
-            }
-        };
-        (&idx[k..], csr.val.get(a + k..b).unwrap_or(&[]))
+        let (csr, a, b, k) = self.located(i);
+        (&csr.idx[a + k..b], csr.val.get(a + k..b).unwrap_or(&[]))
     }
 
     /// The neighbours of particle i split into those before it (j < i) and after it (j > i),
     /// with the split the builder noted, else found by bisection.
     #[inline(always)]
     pub fn split_at_self(&self, i: usize) -> (&[u32], &[u32]) {
+        let (csr, a, b, k) = self.located(i);
+        csr.idx[a..b].split_at(k)
+    }
+
+    /// Particle i's chunk, its list's range there, and how many of its neighbours come
+    /// before it.
+    #[inline(always)]
+    fn located(&self, i: usize) -> (&Csr, usize, usize, usize) {
         let csr = &self.chunks[i / self.chunk];
         let l = i % self.chunk;
-        let idx = &csr.idx[csr.offsets[l] as usize..csr.offsets[l + 1] as usize];
-        let k = match csr.split.get(l) {
-            Some(&k) => k as usize,
-            None => idx.partition_point(|&j| (j as usize) < i),
+        let (a, b) = (csr.offsets[l] as usize, csr.offsets[l + 1] as usize);
+        let k = if self.later_only {
+            0
+        } else {
+            match csr.split.get(l) {
+                Some(&k) => k as usize,
+                None => csr.idx[a..b].partition_point(|&j| (j as usize) < i),
+            }
         };
-        idx.split_at(k)
+        (csr, a, b, k)
     }
 
     /// Number of particles the lists were built for.
