@@ -2,7 +2,6 @@
 //! interface particles) and the spreading of Section 5 (each particle's force distributed
 //! conservatively over its neighbours).
 
-use super::fit::stencil_bound;
 use super::{weight, weight_sq, Params, Scratch};
 use crate::neighbours::ChunkedLists;
 use crate::particles::{Fluid, V2};
@@ -44,17 +43,16 @@ pub fn smooth_curvature(
                 return;
             }
             let rfit = params.fit_radius * h[i];
-            // The square root is taken only near the stencil's edge; r < r_fit decides.
-            let r2_bound = stencil_bound(rfit);
+            // The stencil holds the members within a bound a little above r_fit²
+            // ([`super::fit::stencil_bound`]); r < r_fit decides.
             let (mut s, mut w) = (kappa[i], 1.0);
             let xi = pos[i];
             for &j in stencils.get(k) {
                 let j = j as usize;
-                let r2 = pbc.image(pos[j] - xi).norm_squared();
-                if r2 >= r2_bound || !fitted(j) {
+                if !fitted(j) {
                     continue;
                 }
-                let r = r2.sqrt();
+                let r = pbc.image(pos[j] - xi).norm_squared().sqrt();
                 if r < rfit {
                     let wj = weight(r / rfit);
                     s += wj * kappa[j];
