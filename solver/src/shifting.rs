@@ -124,8 +124,9 @@ pub use crate::neighbours::Neighbourhood as Inputs;
 pub struct Sums {
     /// Σ_j w_ij ∇_iW_ij with the pass's weight w_ij (shifting: [1 + R (W_ij/W(Δx))ⁿ] V_j, 1/m).
     grad_c: V2,
-    /// Unit normal to remove, or zero.
-    normal: V2,
+    /// Σ_j V_j ∇_iW_ij (walls included): the free-surface normal is its opposite, made unit
+    /// where a particle is in the band.
+    kernel_grad: V2,
     /// Whether the particle is on the free surface.
     surface: bool,
     /// Unit interface normal, or zero.
@@ -138,6 +139,8 @@ pub struct Sums {
 #[derive(Debug, Clone, Default)]
 pub struct Scratch {
     sums: Vec<Sums>,
+    /// Whether each particle is on the free surface (the second pass's band test reads it).
+    surface: Vec<bool>,
     /// W(Δx) at each particle's h.
     w_dx: Vec<f64>,
 }
@@ -158,15 +161,16 @@ pub fn compute<K: Kernel>(
     let mut w_dx = std::mem::take(&mut scratch.w_dx);
     w_dx.clear();
     w_dx.extend(h.iter().map(|&hi| K::w(dx, hi)));
-    let weight = |i: usize, vj: f64, r: f64, hij: f64| {
-        vj * (1.0 + r_coef * (K::w(r, hij) / w_dx[i]).powi(n_exp))
+    let weight = |i: usize| {
+        let w_dx_i = w_dx[i];
+        move |vj: f64, r: f64, hij: f64| vj * (1.0 + r_coef * (K::w(r, hij) / w_dx_i).powi(n_exp))
     };
     let coefficient = |i: usize| -4.0 * p.velocity_scale * h[i];
     let rule = Constraint {
         free_surface_threshold: p.free_surface_threshold,
         interface: p.interface,
     };
-    constrained_sums::<K>(inp, &rule, weight, coefficient, scratch, out);
+    constrained_sums::<K, _>(inp, &rule, weight, coefficient, scratch, out);
     scratch.w_dx = w_dx;
 }
 
@@ -180,14 +184,14 @@ pub(crate) struct Constraint {
     pub interface: bool,
 }
 
-/// Writes `coefficient(i) Σ_j weight(i, V_j, r_ij, h_ij) ∇_iW_ij` (walls included, with
+/// Writes `coefficient(i) Σ_j weight(i)(V_j, r_ij, h_ij) ∇_iW_ij` (walls included, with
 /// h_i for h_ij) for every particle into `out`, with the free-surface and interface
 /// treatment of the module's doc applied (the interface part only when `rule.interface`):
 /// the pass that particle shifting and the transport velocity share.
-pub(crate) fn constrained_sums<K: Kernel>(
+pub(crate) fn constrained_sums<K: Kernel, W: Fn(f64, f64, f64) -> f64>(
     inp: &Inputs,
     rule: &Constraint,
-    weight: impl Fn(usize, f64, f64, f64) -> f64 + Sync,
+    weight: impl Fn(usize) -> W + Sync,
     coefficient: impl Fn(usize) -> f64 + Sync,
     scratch: &mut Scratch,
     out: &mut Vec<V2>,
@@ -199,13 +203,23 @@ pub(crate) fn constrained_sums<K: Kernel>(
     );
     scratch.sums.clear();
     scratch.sums.resize(n, Sums::default());
+    let th = rule.free_surface_threshold;
+    // The interface's columns only where the rule reads them: the pass is monomorphic in it.
+    let first = |i: usize| match rule.interface {
+        true => first_pass::<K, true, _>(th, &weight, inp, i),
+        false => first_pass::<K, false, _>(th, &weight, inp, i),
+    };
     scratch
         .sums
         .par_iter_mut()
         .enumerate()
         .with_min_len(256)
-        .for_each(|(i, s)| *s = first_pass::<K>(rule.free_surface_threshold, &weight, inp, i));
+        .for_each(|(i, s)| *s = first(i));
     let sums = &scratch.sums;
+    scratch.surface.clear();
+    scratch.surface.extend(sums.iter().map(|s| s.surface));
+    // Without a free-surface particle there is no band to look for.
+    let surface = (scratch.surface.contains(&true)).then_some(&scratch.surface[..]);
     let lists = inp.fluid_lists;
     out.clear();
     out.resize(n, V2::zeros());
@@ -216,8 +230,13 @@ pub(crate) fn constrained_sums<K: Kernel>(
             let s = &sums[i];
             let d = coefficient(i) * s.grad_c;
             // The free-surface band: on the surface, or next to a particle that is.
-            let band = s.surface || lists.get(i).iter().any(|&j| sums[j as usize].surface);
-            let surface_normal = if band { s.normal } else { V2::zeros() };
+            let band =
+                surface.is_some_and(|on| on[i] || lists.get(i).iter().any(|&j| on[j as usize]));
+            let surface_normal = if band {
+                unit(-s.kernel_grad)
+            } else {
+                V2::zeros()
+            };
             let (ni, e) = if rule.interface {
                 (s.interface, s.nearest_other)
             } else {
@@ -251,14 +270,27 @@ fn constrained(d: V2, ns: V2, ni: V2, e: V2) -> V2 {
     }
 }
 
-fn first_pass<K: Kernel>(
+/// `v` made unit, or zero.
+fn unit(v: V2) -> V2 {
+    let m = v.norm();
+    if m > 0.0 {
+        v / m
+    } else {
+        V2::zeros()
+    }
+}
+
+/// The sums of particle i; the interface normal and the nearest particle of another phase
+/// only when `INTERFACE` (else zero).
+fn first_pass<K: Kernel, const INTERFACE: bool, W: Fn(f64, f64, f64) -> f64>(
     threshold: f64,
-    weight: &impl Fn(usize, f64, f64, f64) -> f64,
+    weight: &impl Fn(usize) -> W,
     inp: &Inputs,
     i: usize,
 ) -> Sums {
     let Fluid { pos, h, phase, .. } = inp.fluid;
     let (xi, hi, phi) = (pos[i], h[i], phase[i]);
+    let weight = weight(i);
     let (mut grad_c, mut kernel_grad, mut colour) = (V2::zeros(), V2::zeros(), V2::zeros());
     let mut div = 0.0;
     let mut other = false;
@@ -272,10 +304,10 @@ fn first_pass<K: Kernel>(
         let g = rij * fw;
         let vj = inp.volume[j];
         let hij = 0.5 * (hi + h[j]);
-        grad_c += weight(i, vj, r2.sqrt(), hij) * g;
+        grad_c += weight(vj, r2.sqrt(), hij) * g;
         kernel_grad += vj * g;
         div -= vj * fw * r2;
-        if phase[j] != phi {
+        if INTERFACE && phase[j] != phi {
             other = true;
             colour += vj * g;
             if r2 < nearest_r2 {
@@ -293,21 +325,13 @@ fn first_pass<K: Kernel>(
         let fw = K::grad_factor_at(r, &si);
         let g = riw * fw;
         let vw = walls.volume[w];
-        grad_c += weight(i, vw, r, hi) * g;
+        grad_c += weight(vw, r, hi) * g;
         kernel_grad += vw * g;
         div -= vw * fw * r2;
     }
-    let unit = |v: V2| {
-        let m = v.norm();
-        if m > 0.0 {
-            v / m
-        } else {
-            V2::zeros()
-        }
-    };
     Sums {
         grad_c,
-        normal: unit(-kernel_grad),
+        kernel_grad,
         surface: div < threshold * inp.full_lattice_divergence,
         interface: if other { unit(colour) } else { V2::zeros() },
         nearest_other: unit(nearest),

@@ -167,13 +167,16 @@ pub fn compute<K: Kernel>(
 ) {
     let Fluid { phase, mass, .. } = inp.fluid;
     let volume = inp.volume;
-    let weight = |i: usize, vj: f64, _r: f64, _h: f64| volume[i] * volume[i] + vj * vj;
+    let weight = |i: usize| {
+        let vi2 = volume[i] * volume[i];
+        move |vj: f64, _r: f64, _h: f64| vi2 + vj * vj
+    };
     let coefficient = |i: usize| -0.5 * dt * p_b[phase[i] as usize] / mass[i];
     let rule = Constraint {
         free_surface_threshold: p.free_surface_threshold,
         interface: p.interface,
     };
-    shifting::constrained_sums::<K>(inp, &rule, weight, coefficient, &mut scratch.sums, out);
+    shifting::constrained_sums::<K, _>(inp, &rule, weight, coefficient, &mut scratch.sums, out);
 }
 
 /// Adds the extra stress of Eq. 8 to `acc` (m/s²) from the advection velocity's difference
