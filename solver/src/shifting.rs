@@ -139,8 +139,6 @@ pub struct Sums {
 #[derive(Debug, Clone, Default)]
 pub struct Scratch {
     sums: Vec<Sums>,
-    /// Whether each particle is on the free surface (the second pass's band test reads it).
-    surface: Vec<bool>,
     /// W(Δx) at each particle's h.
     w_dx: Vec<f64>,
 }
@@ -216,10 +214,8 @@ pub(crate) fn constrained_sums<K: Kernel, W: Fn(f64, f64, f64) -> f64>(
         .with_min_len(256)
         .for_each(|(i, s)| *s = first(i));
     let sums = &scratch.sums;
-    scratch.surface.clear();
-    scratch.surface.extend(sums.iter().map(|s| s.surface));
     // Without a free-surface particle there is no band to look for.
-    let surface = (scratch.surface.contains(&true)).then_some(&scratch.surface[..]);
+    let any_surface = sums.iter().any(|s| s.surface);
     let lists = inp.fluid_lists;
     out.clear();
     out.resize(n, V2::zeros());
@@ -230,8 +226,8 @@ pub(crate) fn constrained_sums<K: Kernel, W: Fn(f64, f64, f64) -> f64>(
             let s = &sums[i];
             let d = coefficient(i) * s.grad_c;
             // The free-surface band: on the surface, or next to a particle that is.
-            let band =
-                surface.is_some_and(|on| on[i] || lists.get(i).iter().any(|&j| on[j as usize]));
+            let band = any_surface
+                && (s.surface || lists.get(i).iter().any(|&j| sums[j as usize].surface));
             let surface_normal = if band {
                 unit(-s.kernel_grad)
             } else {
