@@ -9,6 +9,7 @@
 //! * [`kernel`]: the paper's kernel (Eq. 9) beside the cubic spline and Wendland C2;
 //! * [`neighbours`]: cell-linked list with counting sort, parallel neighbour lists;
 //! * [`eos`]: the per-phase EOS of Eq. 8;
+//! * [`setup`]: particles from a case's blocks, on the [`lattice`] (square or hexagonal);
 //! * [`scheme`]: the [`scheme::Simulation`], its step and the stages of the scheme (Eqs.
 //!   4-6): search, pressure, strain rate, forces;
 //! * [`boundary`]: walls (Adami et al. 2012); [`periodic`]: periodic sides;
@@ -61,6 +62,7 @@ pub mod error;
 pub mod health;
 pub mod integrate;
 pub mod kernel;
+pub mod lattice;
 pub mod neighbours;
 pub mod particles;
 pub mod periodic;

@@ -1,7 +1,8 @@
 //! Building particles from a case: blocks filled on the global lattice, walls outside the box.
 //!
-//! The lattice is global: x = domain.min + (i + ½) Δx, so a block and a block cut out of
-//! another tile the plane without gaps or doubled points. A lattice point claimed by two
+//! The lattice is global ([`crate::lattice`]: square, x = domain.min + (i + ½) Δx, or
+//! hexagonal), so a block and a block cut out of another tile the plane without gaps or
+//! doubled points; each particle's mass is ρ times its lattice cell's area. A lattice point claimed by two
 //! blocks is an error (overlapping blocks). Wall particles sit on the same lattice continued
 //! outside the domain box, `layers` deep on every side that has a wall (corners included),
 //! each with the velocity of its side (`walls.velocity`).
@@ -9,6 +10,7 @@
 use crate::case::{Case, Side};
 use crate::eos::Tait;
 use crate::error::CaseError;
+use crate::lattice::Lattice;
 use crate::particles::{Fluid, WallParticles, V2};
 
 /// Number of wall layers a case gets: `walls.layers`, or ceil(2.4 η) (support 2h plus 20 %
@@ -22,7 +24,7 @@ pub fn wall_layers(case: &Case) -> usize {
 /// Fluid and wall particles of a case, in set-up order (ids 0..n).
 pub fn build(case: &Case, file: &str) -> Result<(Fluid, WallParticles), CaseError> {
     let dx = case.numerics.dx;
-    let lo = case.domain.min;
+    let lattice = Lattice::of(case);
     let g = V2::from(case.physics.gravity);
     let hydro = case.initial.hydrostatic.as_ref().map(|hs| {
         let k = case.phase_index(&hs.phase).expect("validated");
@@ -47,15 +49,11 @@ pub fn build(case: &Case, file: &str) -> Result<(Fluid, WallParticles), CaseErro
             .as_ref()
             .map(|t| crate::case::field::Field::parse(file, "", t).expect("validated"));
         let (blo, bhi) = b.shape.bounds();
-        let i0 = (((blo[0] - lo[0]) / dx - 0.5).floor().max(0.0)) as i64;
-        let i1 = ((bhi[0] - lo[0]) / dx - 0.5).ceil() as i64;
-        let j0 = (((blo[1] - lo[1]) / dx - 0.5).floor().max(0.0)) as i64;
-        let j1 = ((bhi[1] - lo[1]) / dx - 0.5).ceil() as i64;
+        let (i0, i1, j0, j1) = lattice.index_bounds(blo, bhi);
         let mut count = 0usize;
         for j in j0..=j1 {
             for i in i0..=i1 {
-                let x = lo[0] + (i as f64 + 0.5) * dx;
-                let y = lo[1] + (j as f64 + 0.5) * dx;
+                let [x, y] = lattice.point(i, j);
                 if x >= case.domain.max[0] || y >= case.domain.max[1] {
                     continue;
                 }
@@ -112,7 +110,7 @@ pub fn build(case: &Case, file: &str) -> Result<(Fluid, WallParticles), CaseErro
                 }
                 fluid.vel.push(vel);
                 fluid.rho.push(rho);
-                fluid.mass.push(rho * dx * dx);
+                fluid.mass.push(rho * lattice.a * lattice.b);
                 fluid.p.push(eos.pressure(rho));
                 fluid.h.push(h);
                 fluid.acc.push(V2::zeros());

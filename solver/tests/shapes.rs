@@ -103,3 +103,75 @@ step = { mode = "adaptive" }
     let back = Case::from_toml_str(&case.to_toml(), "tg.toml", &[]).expect("round trip");
     assert_eq!(back.blocks[0].velocity_field, case.blocks[0].velocity_field);
 }
+
+/// The hexagonal lattice over a doubly periodic box (not a whole number of Δx) with a disk
+/// cut out: the two blocks fill the box once, the particles carry the box's mass, and every
+/// particle, across the periodic sides too, has its six nearest neighbours where the lattice
+/// puts them: two at a along its row, four at (a²/4 + b²)^½ in the rows beside it.
+#[test]
+fn a_hexagonal_lattice_fills_a_periodic_box_with_six_neighbours_each() {
+    let text = r#"
+version = 1
+name = "hexagonal"
+domain = { min = [0.0, 0.0], max = [0.6, 0.5] }
+[boundaries]
+periodic = [["left", "right"], ["bottom", "top"]]
+[[phases]]
+name = "outer"
+rho0 = 2.0
+mu = 0.0
+eos = { p_r = 10.0, gamma = 7.0, p0 = 1.0 }
+[[phases]]
+name = "inner"
+rho0 = 2.0
+mu = 0.0
+eos = { p_r = 10.0, gamma = 7.0, p0 = 1.0 }
+[[blocks]]
+phase = "outer"
+shape = { kind = "rectangle", min = [0.0, 0.0], max = [0.6, 0.5] }
+cut = [{ kind = "circle", center = [0.3, 0.25], radius = 0.12 }]
+[[blocks]]
+phase = "inner"
+shape = { kind = "circle", center = [0.3, 0.25], radius = 0.12 }
+[numerics]
+dx = 0.0213
+lattice = "hexagonal"
+kernel = "wendland_c2"
+eta = 1.3
+[time]
+end = 0.1
+output_interval = 0.1
+step = { mode = "adaptive" }
+"#;
+    let case = Case::from_toml_str(text, "hexagonal.toml", &[]).expect("valid case");
+    let lattice = solver::lattice::Lattice::of(&case);
+    let sim = Simulation::new(&case).unwrap();
+    let f = &sim.fluid;
+    let (cols, rows) = (0.6 / lattice.a, 0.5 / lattice.b);
+    assert_eq!(f.len(), (cols.round() * rows.round()) as usize);
+    let mass: f64 = f.mass.iter().sum();
+    assert!(
+        (mass / (2.0 * 0.6 * 0.5) - 1.0).abs() < 1e-12,
+        "mass {mass}"
+    );
+    let image = |d: f64, len: f64| d - len * (d / len).round();
+    let diagonal = (0.5 * lattice.a).hypot(lattice.b);
+    for (i, p) in f.pos.iter().enumerate() {
+        let mut d: Vec<f64> = f
+            .pos
+            .iter()
+            .enumerate()
+            .filter(|&(j, _)| j != i)
+            .map(|(_, q)| image(q.x - p.x, 0.6).hypot(image(q.y - p.y, 0.5)))
+            .collect();
+        d.sort_by(f64::total_cmp);
+        let mut want = [lattice.a, lattice.a, diagonal, diagonal, diagonal, diagonal];
+        want.sort_by(f64::total_cmp);
+        let at = |r: f64, w: f64| (r / w - 1.0).abs() < 1e-9;
+        assert!(
+            d[..6].iter().zip(want).all(|(&r, w)| at(r, w)) && d[6] > 1.2 * want[5],
+            "particle {i} at {p:?}: nearest {:?}, want {want:?}",
+            &d[..7]
+        );
+    }
+}

@@ -278,7 +278,7 @@ impl Shape {
 }
 
 /// A block of particles of one phase: a shape with optional holes, filled on the global
-/// lattice x = domain.min + (i + ½) Δx.
+/// lattice (`numerics.lattice`; square: x = domain.min + (i + ½) Δx).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Block {
@@ -300,7 +300,7 @@ pub struct Block {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub velocity_field: Option<[String; 2]>,
     /// Initial pressure as an expression of x and y (m), Pa: each particle gets the density
-    /// its phase's EOS gives at that pressure, and the mass ρ Δx² of its lattice cell
+    /// its phase's EOS gives at that pressure, and the mass ρ × its lattice cell's area
     /// (instead of `initial.hydrostatic`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pressure_field: Option<String>,
@@ -322,7 +322,7 @@ pub struct Initial {
 /// Hydrostatic initial state: the pressure of a column of `phase` whose free surface is at
 /// height `surface`, integrated exactly through the phase's EOS (compressible column);
 /// every particle gets the density its own phase's EOS gives at that pressure, and the mass
-/// ρ Δx² of its lattice cell.
+/// ρ × its lattice cell's area.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Hydrostatic {
@@ -330,6 +330,18 @@ pub struct Hydrostatic {
     pub phase: String,
     /// Height of the free surface, m (where p = p0 of that phase).
     pub surface: f64,
+}
+
+/// The lattice the blocks are filled on (`crate::lattice`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum LatticeKind {
+    /// Δx × Δx cells.
+    #[default]
+    Square,
+    /// Every other row shifted by half a column: the triangular packing of cells of area
+    /// near Δx², fitted to the domain box.
+    Hexagonal,
 }
 
 /// How the smoothing length evolves.
@@ -432,6 +444,9 @@ pub enum Integrator {
 pub struct Numerics {
     /// Lattice spacing Δx, m.
     pub dx: f64,
+    /// The lattice the blocks are filled on (`crate::lattice`).
+    #[serde(default)]
+    pub lattice: LatticeKind,
     /// Smoothing kernel.
     pub kernel: KernelKind,
     /// η: h = η Δx (fixed) or h = η (m/ρ)^(1/2) (variable); dimensionless.

@@ -173,8 +173,8 @@ impl Case {
         Ok(())
     }
 
-    /// Periodic pairs: opposite sides, without walls, each axis once, and a length that is a
-    /// whole number of Δx holding three kernel supports.
+    /// Periodic pairs: opposite sides, without walls, each axis once, and a length that
+    /// holds three kernel supports and, on the square lattice, is a whole number of Δx.
     fn check_periodic(&self, file: &str) -> Checked {
         let mut seen = [false; 2];
         for (i, pair) in self.boundaries.periodic.iter().enumerate() {
@@ -208,7 +208,9 @@ impl Case {
             }
             let len = self.domain.max[k] - self.domain.min[k];
             let cells = len / self.numerics.dx;
-            if (cells - cells.round()).abs() > 1e-6 * cells.max(1.0) {
+            // The hexagonal lattice fits its spacings to the box, so it closes up anyway.
+            let square = self.numerics.lattice == super::LatticeKind::Square;
+            if square && (cells - cells.round()).abs() > 1e-6 * cells.max(1.0) {
                 return bad(
                     file,
                     &key,
