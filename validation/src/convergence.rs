@@ -196,7 +196,11 @@ pub fn derive_errors(name: &str, inputs: &[CaseResult]) -> CaseResult {
             value: order,
             expect: Expect::at_least(0.5, 0.0),
             unit: "-".into(),
-            source: format!("this study's three levels; the reference of each: {}", c.source),
+            source: format!(
+                "this study's {} levels; the reference of each: {}",
+                inputs.len(),
+                c.source
+            ),
             basis: "the error must fall with resolution: below order 0.5 a halving of Δx gains less than 30 %".into(),
         }));
         studies.push(Study {

@@ -419,6 +419,7 @@ pub fn derived() -> Vec<Derived> {
             derive: rising::sweep_b,
         },
     ];
+    d.extend(surface::radius_studies());
     d.extend(verification::studies());
     d
 }

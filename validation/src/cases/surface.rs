@@ -21,11 +21,13 @@ pub const LAPLACE_LEVELS: [(&str, f64, f64); 3] = [
     ("fine", 0.03, 0.01),
 ];
 
-/// Laplace drops of other radii beside the levels' R = 0.25 m: (R, c0 of both phases), m and
-/// m/s. The file's geometry scaled by R/0.25 (a box of 4R); c0 at least 10 times the
-/// capillary speed (σ/(ρR))^(1/2) (2.58 m/s at R = 0.15, 1.69 at 0.35; the file's 20 m/s
-/// where that is enough); p0 = 10 Pa stays above σ/R (6.7 and 2.9 Pa).
-pub const LAPLACE_RADII: [(f64, f64); 2] = [(0.15, 30.0), (0.35, 20.0)];
+/// Laplace drops of other radii beside the levels' R = 0.25 m: (R, c0 of both phases, end
+/// time of the standard profile), m, m/s and s. The file's geometry scaled by R/0.25 (a box
+/// of 4R); c0 at least 10 times the capillary speed (σ/(ρR))^(1/2) (2.58 m/s at R = 0.15,
+/// 1.69 at 0.35; the file's 20 m/s where that is enough); p0 = 10 Pa stays above σ/R (6.7
+/// and 2.9 Pa). The file's 2 s are 16 capillary times (ρR³/σ)^(1/2) at R = 0.25 and 9.7 at
+/// 0.35; the small drop ends at 1 s, 17 of its capillary times.
+pub const LAPLACE_RADII: [(f64, f64, f64); 2] = [(0.15, 30.0, 1.0), (0.35, 20.0, 2.0)];
 
 /// The overrides that make the Laplace file a drop of radius `r` with sound speed `c0`.
 fn laplace_radius(r: f64, c0: f64) -> Vec<(String, String)> {
@@ -44,12 +46,39 @@ fn laplace_radius(r: f64, c0: f64) -> Vec<(String, String)> {
     ]
 }
 
-/// R/Δx = 12.5 (the medium level's) in the standard and paper profiles, 6.25 (the quick
-/// medium level's) in the quick one.
-fn laplace_radius_level<const K: usize>(p: Profile) -> Vec<(String, String)> {
-    let r = LAPLACE_RADII[K].0;
-    let per_dx = if p == Profile::Quick { 6.25 } else { 12.5 };
-    vec![set("numerics.dx", r / per_dx), laplace_end(p)]
+/// The levels of the drops of other radii: (name suffix, R/Δx standard, R/Δx quick), the
+/// R = 0.25 m medium and fine levels'.
+pub const LAPLACE_RADIUS_LEVELS: [(&str, f64, f64); 2] = [("", 12.5, 6.25), ("-fine", 25.0, 12.5)];
+
+/// Level `L` of the drop of radius `LAPLACE_RADII[K]`.
+fn laplace_radius_level<const K: usize, const L: usize>(p: Profile) -> Vec<(String, String)> {
+    let (r, _, end) = LAPLACE_RADII[K];
+    let (_, standard, quick) = LAPLACE_RADIUS_LEVELS[L];
+    let per_dx = if p == Profile::Quick { quick } else { standard };
+    let end = if p == Profile::Quick { 0.5 } else { end };
+    vec![set("numerics.dx", r / per_dx), set("time.end", end)]
+}
+
+/// For each drop of another radius, whether its κ and Δp errors fall from R/Δx = 12.5 to 25
+/// (the observed order of each error from its two levels, at least 0.5).
+pub fn radius_studies() -> Vec<super::Derived> {
+    LAPLACE_RADII
+        .iter()
+        .map(|&(radius, _, _)| {
+            let levels: Vec<&'static str> = LAPLACE_RADIUS_LEVELS
+                .iter()
+                .map(|(suffix, _, _)| leak(format!("laplace-drop-r{radius}{suffix}")))
+                .collect();
+            super::Derived {
+                name: leak(format!("laplace-drop-r{radius}-convergence")),
+                summary: leak(format!(
+                    "the drop of radius {radius} m at R/Δx = 12.5 and 25: observed order of the κ and Δp errors"
+                )),
+                inputs: levels,
+                derive: crate::convergence::derive_errors,
+            }
+        })
+        .collect()
 }
 
 fn laplace_end(p: Profile) -> (String, String) {
@@ -72,18 +101,24 @@ pub fn register() -> Vec<Registered> {
             observer: |c| Box::new(Laplace::new(c, 0)),
         });
     }
-    for (k, &(radius, c0)) in LAPLACE_RADII.iter().enumerate() {
-        out.push(Registered {
-            name: leak(format!("laplace-drop-r{radius}")),
-            summary: leak(format!(
-                "static drop of radius {radius} m in a second fluid (box 4R, c0 = {c0} m/s), Laplace law, R/Δx = 12.5 standard"
-            )),
-            file: "validation/cases/laplace-drop.toml",
-            toml: LAPLACE,
-            variant: laplace_radius(radius, c0),
-            profile: [laplace_radius_level::<0>, laplace_radius_level::<1>][k],
-            observer: |c| Box::new(Laplace::new(c, 0)),
-        });
+    let radius_levels = [
+        [laplace_radius_level::<0, 0>, laplace_radius_level::<0, 1>],
+        [laplace_radius_level::<1, 0>, laplace_radius_level::<1, 1>],
+    ];
+    for (k, &(radius, c0, _)) in LAPLACE_RADII.iter().enumerate() {
+        for (l, &(suffix, per_dx, _)) in LAPLACE_RADIUS_LEVELS.iter().enumerate() {
+            out.push(Registered {
+                name: leak(format!("laplace-drop-r{radius}{suffix}")),
+                summary: leak(format!(
+                    "static drop of radius {radius} m in a second fluid (box 4R, c0 = {c0} m/s), Laplace law, R/Δx = {per_dx} standard"
+                )),
+                file: "validation/cases/laplace-drop.toml",
+                toml: LAPLACE,
+                variant: laplace_radius(radius, c0),
+                profile: radius_levels[k][l],
+                observer: |c| Box::new(Laplace::new(c, 0)),
+            });
+        }
     }
     out.push(Registered {
         name: "laplace-drop-zhang2022-kernel",
