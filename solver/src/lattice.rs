@@ -10,9 +10,8 @@
 //!   W/a₀, those whose cell comes closest to both the area Δx² and the shape √3/2
 //!   ([`hexagonal_spacings`]; within 3 % of each in a box of 50 Δx or more a side, 1.5 %
 //!   from 100 Δx; small boxes, where one row is a coarse step, come out farther). The first
-//!   and last
-//!   particles of a row sit a/4 and 3a/4 from the box's sides, alternately, so each side
-//!   sees the square lattice's mean gap a/2.
+//!   and last particles of a row sit a/4 and 3a/4 from the box's sides, alternately, so
+//!   each side sees the square lattice's mean gap a/2.
 //!
 //! A square lattice at rest under a positive pressure is not the arrangement SPH particles
 //! settle into: they leave it for hexagonal domains whose boundaries slip (docs/model.md,

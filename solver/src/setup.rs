@@ -2,10 +2,10 @@
 //!
 //! The lattice is global ([`crate::lattice`]: square, x = domain.min + (i + ½) Δx, or
 //! hexagonal), so a block and a block cut out of another tile the plane without gaps or
-//! doubled points; each particle's mass is ρ times its lattice cell's area. A lattice point claimed by two
-//! blocks is an error (overlapping blocks). Wall particles sit on the same lattice continued
-//! outside the domain box, `layers` deep on every side that has a wall (corners included),
-//! each with the velocity of its side (`walls.velocity`).
+//! doubled points; each particle's mass is ρ times its lattice cell's area. A lattice point
+//! claimed by two blocks is an error (overlapping blocks). Wall particles sit on the square
+//! lattice of Δx continued outside the domain box, `layers` deep on every side that has a
+//! wall (corners included), each with the velocity of its side (`walls.velocity`).
 
 use crate::case::{Case, Side};
 use crate::eos::Tait;
