@@ -123,10 +123,11 @@ fn a_checkpoint_from_another_case_or_version_is_refused() {
 }
 
 /// Every quick case gives identical probes and final states with 1, 2 and 4 threads, and
-/// on a rerun with two cases side by side (`--jobs 2`, one thread each).
+/// on a rerun with two cases side by side (`--jobs 2`, one thread each). The four runs run
+/// at the same time (results must not depend on the machine's load either).
 #[test]
 fn every_quick_case_is_identical_across_thread_counts_and_reruns() {
-    let runs: Vec<(String, PathBuf)> = [
+    let started: Vec<(String, PathBuf, std::process::Child)> = [
         ("1", "1", "t1"),
         ("2", "1", "t2"),
         ("4", "1", "t4"),
@@ -135,7 +136,7 @@ fn every_quick_case_is_identical_across_thread_counts_and_reruns() {
     .iter()
     .map(|(t, j, n)| {
         let d = tmp(n);
-        let st = bin()
+        let child = bin()
             .args([
                 "--threads",
                 t,
@@ -148,12 +149,19 @@ fn every_quick_case_is_identical_across_thread_counts_and_reruns() {
                 "--out",
             ])
             .arg(&d)
-            .status()
+            .spawn()
             .unwrap();
-        assert!(matches!(st.code(), Some(0..=2)));
-        (format!("{t} threads, {j} jobs"), d)
+        (format!("{t} threads, {j} jobs"), d, child)
     })
     .collect();
+    let runs: Vec<(String, PathBuf)> = started
+        .into_iter()
+        .map(|(what, d, mut child)| {
+            let st = child.wait().unwrap();
+            assert!(matches!(st.code(), Some(0..=2)), "{what}: {st}");
+            (what, d)
+        })
+        .collect();
     let names: Vec<&str> = validation::cases::registry()
         .iter()
         .map(|r| r.name)

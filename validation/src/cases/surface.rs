@@ -55,7 +55,8 @@ fn laplace_radius_level<const K: usize, const L: usize>(p: Profile) -> Vec<(Stri
     let (r, _, end) = LAPLACE_RADII[K];
     let (_, standard, quick) = LAPLACE_RADIUS_LEVELS[L];
     let per_dx = if p == Profile::Quick { quick } else { standard };
-    let end = if p == Profile::Quick { 0.5 } else { end };
+    // The quick profile runs a quarter of the standard's time, as the R = 0.25 levels do.
+    let end = if p == Profile::Quick { 0.25 * end } else { end };
     vec![set("numerics.dx", r / per_dx), set("time.end", end)]
 }
 
