@@ -60,9 +60,11 @@ fn laplace_radius_level<const K: usize, const L: usize>(p: Profile) -> Vec<(Stri
     vec![set("numerics.dx", r / per_dx), set("time.end", end)]
 }
 
-/// For each drop of another radius, whether its κ and Δp errors fall from R/Δx = 12.5 to 25
-/// (the observed order of each error from its two levels, at least 0.5).
+/// For each drop of another radius, whether its κ and Δp errors fall from its coarser level
+/// to its finer one ([`LAPLACE_RADIUS_LEVELS`]; the observed order of each error, at least
+/// 0.5).
 pub fn radius_studies() -> Vec<super::Derived> {
+    let [(_, coarser, _), (_, finer, _)] = LAPLACE_RADIUS_LEVELS;
     LAPLACE_RADII
         .iter()
         .map(|&(radius, _, _)| {
@@ -73,7 +75,7 @@ pub fn radius_studies() -> Vec<super::Derived> {
             super::Derived {
                 name: leak(format!("laplace-drop-r{radius}-convergence")),
                 summary: leak(format!(
-                    "the drop of radius {radius} m at R/Δx = 12.5 and 25: observed order of the κ and Δp errors"
+                    "the drop of radius {radius} m at R/Δx = {coarser} and {finer}: observed order of the κ and Δp errors"
                 )),
                 inputs: levels,
                 derive: crate::convergence::derive_errors,
