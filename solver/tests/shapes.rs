@@ -1,7 +1,8 @@
 //! Block shapes fill the lattice: an ellipse claims exactly the lattice points inside it, its
 //! count matches its area, and cut out of a rectangle it leaves the complement, so the two
 //! blocks together fill the rectangle with no point claimed twice. Initial velocity fields
-//! given as expressions of x and y are what each particle starts with.
+//! given as expressions of x and y are what each particle starts with, and a block's pressure
+//! field replaces the hydrostatic column for that block.
 
 use solver::case::Case;
 use solver::scheme::Simulation;
@@ -174,4 +175,76 @@ step = { mode = "adaptive" }
             &d[..7]
         );
     }
+}
+
+/// With `[initial.hydrostatic]`, a block that gives its own `pressure_field` (a bubble's gas
+/// at the liquid's pressure plus the Laplace jump) takes its pressure from the field, and
+/// every other block from the column.
+#[test]
+fn a_blocks_pressure_field_replaces_the_column_for_that_block_only() {
+    let text = r#"
+version = 1
+name = "bubble"
+domain = { min = [0.0, 0.0], max = [1.0, 2.0] }
+walls = { sides = ["left", "right", "bottom", "top"], condition = "no_slip" }
+[[phases]]
+name = "liquid"
+rho0 = 1000.0
+mu = 10.0
+eos = { p_r = 57142.857142857145, gamma = 7.0, p0 = 1000.0 }
+[[phases]]
+name = "gas"
+rho0 = 100.0
+mu = 1.0
+eos = { p_r = 22857.142857142857, gamma = 7.0, p0 = 1000.0 }
+[[blocks]]
+phase = "liquid"
+shape = { kind = "rectangle", min = [0.0, 0.0], max = [1.0, 2.0] }
+cut = [{ kind = "circle", center = [0.5, 0.5], radius = 0.25 }]
+[[blocks]]
+phase = "gas"
+shape = { kind = "circle", center = [0.5, 0.5], radius = 0.25 }
+pressure_field = "2570 + 98*(0.5 - y)"
+[initial.hydrostatic]
+phase = "liquid"
+surface = 2.0
+[numerics]
+dx = 0.05
+kernel = "wendland_c2"
+eta = 1.5
+[time]
+end = 0.1
+output_interval = 0.1
+step = { mode = "adaptive" }
+[physics]
+gravity = [0.0, -0.98]
+"#;
+    let case = Case::from_toml_str(text, "bubble.toml", &[]).expect("valid case");
+    let sim = Simulation::new(&case).unwrap();
+    let f = &sim.fluid;
+    let (liquid, gas) = (
+        solver::eos::Tait::from_phase(&case.phases[0]),
+        solver::eos::Tait::from_phase(&case.phases[1]),
+    );
+    let (mut n_gas, mut n_liquid) = (0, 0);
+    for k in 0..f.len() {
+        let y = f.pos[k].y;
+        let expected = if f.phase[k] == 1 {
+            n_gas += 1;
+            gas.density(2570.0 + 98.0 * (0.5 - y))
+        } else {
+            n_liquid += 1;
+            liquid.density(liquid.hydrostatic_pressure(0.98, 2.0 - y))
+        };
+        assert!(
+            (f.rho[k] - expected).abs() < 1e-12 * expected,
+            "particle {k} of phase {} at y = {y}: ρ = {} against {expected}",
+            f.phase[k],
+            f.rho[k]
+        );
+    }
+    assert!(
+        n_gas > 50 && n_liquid > 500,
+        "{n_gas} gas, {n_liquid} liquid"
+    );
 }

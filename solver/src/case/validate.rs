@@ -325,13 +325,6 @@ impl Case {
             }
             if let Some(text) = &b.pressure_field {
                 let key = k("pressure_field");
-                if self.initial.hydrostatic.is_some() {
-                    return bad(
-                        file,
-                        &key,
-                        "give `initial.hydrostatic` or a block's `pressure_field`, not both".into(),
-                    );
-                }
                 let f = super::field::Field::parse(file, &key, text)?;
                 let (lo, hi) = b.shape.bounds();
                 let (xm, ym) = (0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]));

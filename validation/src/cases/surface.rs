@@ -334,6 +334,7 @@ impl Observer for Laplace {
         [
             "radius",
             "mean_kappa",
+            "band_radius",
             "kappa_spread",
             "pressure_jump",
             "laplace_jump",
@@ -350,7 +351,7 @@ impl Observer for Laplace {
         let f = &sim.fluid;
         let b = body(sim, self.phase);
         let r = (b.area / std::f64::consts::PI).sqrt();
-        let (mut k, mut k2, mut n, mut nofit) = (0.0, 0.0, 0usize, 0usize);
+        let (mut k, mut k2, mut band, mut n, mut nofit) = (0.0, 0.0, 0.0, 0usize, 0usize);
         for i in 0..f.len() {
             if f.phase[i] != self.phase {
                 continue;
@@ -359,6 +360,7 @@ impl Observer for Laplace {
                 Interface::Interface | Interface::FreeSurface => {
                     k += sim.surface.kappa[i];
                     k2 += sim.surface.kappa[i].powi(2);
+                    band += (f.pos[i] - b.centre).norm();
                     n += 1;
                 }
                 Interface::NoFit => nofit += 1,
@@ -385,6 +387,7 @@ impl Observer for Laplace {
         vec![
             r,
             mean,
+            band / n.max(1) as f64,
             spread,
             p_in - p_out,
             self.sigma / r,
@@ -396,10 +399,11 @@ impl Observer for Laplace {
 
     fn checks(&self, s: &Series) -> Vec<Check> {
         let col = |n: &str| s.column(n).unwrap_or_default();
-        let (t, r, k, dp, vmax) = (
+        let (t, r, k, r_band, dp, vmax) = (
             col("t"),
             col("radius"),
             col("mean_kappa"),
+            col("band_radius"),
             col("pressure_jump"),
             col("max_speed"),
         );
@@ -416,9 +420,9 @@ impl Observer for Laplace {
                 metric: "mean κ of the drop's interface particles over the last 20 % of the run".into(),
                 at,
                 value: mean(&k),
-                expect: Expect::rel(1.0 / r_end, 0.10),
+                expect: Expect::rel(1.0 / mean(&r_band), 0.10),
                 unit: "1/m".into(),
-                source: "geometry: κ = 1/R of a circle of the drop's area".into(),
+                source: "geometry: κ = 1/r of the circle through those particles (r their mean distance from the drop's centre; the band lies about Δx/2 inside the drop's radius R)".into(),
                 basis: "discretisation error measured: lattice drops at R/Δx = 12.5 recover κ within 7.8 % (solver/tests/surface_tension.rs)".into(),
             }),
             Check::from(CheckSpec {
