@@ -172,14 +172,16 @@ impl Kernel for WendlandC2 {
     }
     #[inline(always)]
     fn grad_factor(r: f64, h: f64) -> f64 {
-        // -5 q t³ / r = -5 t³ / h: finite at r = 0, no division needed.
-        let q = r / h;
+        // -5 q t³ / r = -5 t³ / h: finite at r = 0. One division (the pairs of unequal h
+        // call this for each pair).
+        let inv_h = 1.0 / h;
+        let q = r * inv_h;
         if q >= 2.0 {
             return 0.0;
         }
-        let s = 7.0 / (4.0 * PI * h * h * h);
+        let inv_h2 = inv_h * inv_h;
         let t = 1.0 - 0.5 * q;
-        -5.0 * s * t * t * t / h
+        (-35.0 / (4.0 * PI)) * (inv_h2 * inv_h2) * (t * t * t)
     }
     #[inline(always)]
     fn scale(h: f64) -> Scale {
