@@ -1,11 +1,12 @@
 //! The paper's claims (A1-A4, B1-B2, S1-S2, D1; Zhang et al. 2022, Sections 3-4, as listed in
 //! `docs/checks.md`), each judged from the checks of the runs that measure it: the value at
-//! each resolution (the case and its `-coarse` level), an ensemble's spread, the weakly
+//! each resolution (the case's `-fine` level where it has one, the case, its `-coarse`
+//! level), an ensemble's spread, the weakly
 //! compressible variant's value, an equation-of-state figure where the claim follows from the
 //! EOS, and one verdict with its reason.
 //!
-//! A measure's verdict is its check's in the resolved run; it becomes `inconclusive` when the
-//! coarser level's verdict differs (the verdict is not resolution-stable) and `fail` when the
+//! A measure's verdict is its check's in the finest run; it becomes `inconclusive` when the
+//! next coarser level's verdict differs (the verdict is not resolution-stable) and `fail` when the
 //! paper-parameter run did not reach its end. A claim's verdict is the worst of its measures'
 //! (fail, then inconclusive, then unresolved, then pass).
 
@@ -217,7 +218,7 @@ pub struct MeasureRow {
     pub expected: String,
     /// Unit.
     pub unit: String,
-    /// The resolved run, then its coarser level when there is one.
+    /// The finest run, then its coarser levels (finest first).
     pub levels: Vec<Reading>,
     /// The weakly compressible variant.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -342,6 +343,10 @@ fn judge(levels: &[Reading], wc: Option<&Reading>) -> (String, String) {
             reason.push_str(&format!("; {}: {}", at(c.dx, true), c.verdict));
         }
     }
+    // Levels coarser still are shown, not judged on.
+    for c in levels.iter().skip(2) {
+        reason.push_str(&format!("; {}: {}", at(c.dx, true), c.verdict));
+    }
     if let Some(w) = wc.filter(|w| w.case != main.case) {
         let same = w.verdict == main.verdict;
         reason.push_str(&format!(
@@ -367,16 +372,22 @@ fn expected(k: &Check) -> String {
 
 /// A measure, judged from the results.
 fn measure_row(results: &[CaseResult], ms: &Measure) -> MeasureRow {
-    let coarse = crate::cases::rising::coarse_name(ms.case);
-    let levels: Vec<Reading> = [ms.case, coarse.as_str()]
+    use crate::cases::rising::{coarse_name, fine_name};
+    let names = [
+        fine_name(ms.case),
+        ms.case.to_string(),
+        coarse_name(ms.case),
+    ];
+    let levels: Vec<Reading> = names
         .iter()
         .filter_map(|c| reading(results, c, ms.check, ms.eos))
         .collect();
     let wc = ms.wc.and_then(|c| reading(results, c, ms.check, ms.eos));
-    let spec = [ms.case, coarse.as_str()]
+    let spec = names
         .iter()
-        .chain(ms.wc.iter())
-        .filter_map(|c| results.iter().find(|r| r.case == *c))
+        .map(String::as_str)
+        .chain(ms.wc)
+        .filter_map(|c| results.iter().find(|r| r.case == c))
         .find_map(|r| check_of(r, ms.check));
     let (verdict, reason) = judge(&levels, wc.as_ref());
     MeasureRow {
@@ -447,6 +458,23 @@ mod tests {
         assert!(why.contains("not resolution-stable"), "{why}");
         let (v, _) = judge(&[reading(0.05, "fail"), reading(0.1, "fail")], None);
         assert_eq!(v, "fail");
+    }
+
+    #[test]
+    fn the_finest_level_is_judged_against_the_next_and_a_third_is_shown() {
+        let levels = [
+            reading(0.05, "fail"),
+            reading(0.1, "fail"),
+            reading(0.2, "pass"),
+        ];
+        let (v, why) = judge(&levels, None);
+        assert_eq!(v, "fail", "{why}");
+        assert!(
+            why.contains("at Δx = 0.1 m: fail") && why.contains("at Δx = 0.2 m: pass"),
+            "{why}"
+        );
+        let (v, _) = judge(&[levels[2].clone(), levels[0].clone()], None);
+        assert_eq!(v, "inconclusive");
     }
 
     #[test]

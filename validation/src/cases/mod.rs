@@ -509,6 +509,14 @@ mod tests {
         );
         assert_eq!(coarse.numerics.dx, 2.0 * fine.numerics.dx);
         assert_eq!(wc.numerics.dx, fine.numerics.dx);
+        for (case, finer) in [
+            ("rising-bubble-0.11", "rising-bubble-0.11-fine"),
+            ("bubble-pair-0.11", "bubble-pair-0.11-fine"),
+        ] {
+            assert_eq!(load(finer).numerics.dx, 0.5 * load(case).numerics.dx);
+            assert_eq!(load(finer).numerics.dx, 0.05, "{finer}: Δx = 0.05 m");
+            assert_eq!(default_members(finer, Profile::Standard), 3, "{finer}");
+        }
         let c0 = |case: &Case, k: usize| {
             let p = &case.phases[k];
             (p.eos.gamma * p.eos.p_r / p.rho0).sqrt()

@@ -99,7 +99,8 @@ fn weakly_compressible(c0: f64) -> Vec<(String, String)> {
 }
 
 /// The rising-bubble cases: every ratio without explicit buoyancy, and ratio 0.11 with it;
-/// each also at twice the particle spacing (`-coarse`); ratio 0.11 also weakly
+/// each also at twice the particle spacing (`-coarse`); ratio 0.11 (cases A and B proper)
+/// also at half the spacing (`-fine`, the level whose verdicts the claims take) and weakly
 /// compressible (`-wc`).
 pub fn register() -> Vec<Registered> {
     let mut out = Vec::new();
@@ -114,6 +115,13 @@ pub fn register() -> Vec<Registered> {
             n if n == b => Some(WC_SOUND_SPEED.1),
             _ => None,
         };
+        let fine = c0.map(|_| {
+            let mut fine = r.clone();
+            fine.name = leak(fine_name(r.name));
+            fine.summary = leak(format!("{}; half the particle spacing", r.summary));
+            fine.profile = profile_fine;
+            fine
+        });
         let wc = c0.map(|c0| {
             let mut wc = r.clone();
             wc.name = leak(format!("{}-wc", r.name));
@@ -124,6 +132,7 @@ pub fn register() -> Vec<Registered> {
             wc.variant.extend(weakly_compressible(c0));
             wc
         });
+        out.extend(fine);
         out.push(r);
         out.push(coarse);
         out.extend(wc);
@@ -136,12 +145,17 @@ pub fn coarse_name(name: &str) -> String {
     format!("{name}-coarse")
 }
 
-/// The names of the paper-parameter runs of both cases and of their coarser levels (the runs
+/// The name of a run's level at half the particle spacing (registered for cases A and B).
+pub fn fine_name(name: &str) -> String {
+    format!("{name}-fine")
+}
+
+/// The names of the paper-parameter runs of both cases and of their other levels (the runs
 /// the standard profile runs as ensembles, [`crate::cases::default_members`]).
 pub fn paper_run_names() -> Vec<&'static str> {
     paper_runs()
         .iter()
-        .flat_map(|r| [r.name, leak(coarse_name(r.name))])
+        .flat_map(|r| [r.name, leak(coarse_name(r.name)), leak(fine_name(r.name))])
         .collect()
 }
 
@@ -206,6 +220,17 @@ fn profile(p: Profile) -> Vec<(String, String)> {
 /// [`profile`] at twice the particle spacing (the paper profile's fixed step doubled too).
 fn profile_coarse(p: Profile) -> Vec<(String, String)> {
     profile_at(p, 2.0)
+}
+
+/// [`profile`] at half the particle spacing: Δx = 0.05 m in the standard profile (20
+/// particles across the 1-m bubble), 0.0125 m in the paper profile; in the quick profile
+/// Δx = 0.1 m for 0.3 s (the runs and the claims' three levels, little of the physics).
+fn profile_fine(p: Profile) -> Vec<(String, String)> {
+    let mut v = profile_at(p, 0.5);
+    if p == Profile::Quick {
+        v.push(set("time.end", 0.3));
+    }
+    v
 }
 
 /// [`profile`] with the spacing multiplied by `scale`.
