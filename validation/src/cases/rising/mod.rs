@@ -115,7 +115,9 @@ pub fn register() -> Vec<Registered> {
             n if n == b => Some(WC_SOUND_SPEED.1),
             _ => None,
         };
-        let fine = c0.map(|_| {
+        // Cases A and B proper (ratio 0.11, no explicit buoyancy): the runs the claims rest on.
+        let proper = r.name == a || r.name == b;
+        let fine = proper.then(|| {
             let mut fine = r.clone();
             fine.name = leak(fine_name(r.name));
             fine.summary = leak(format!("{}; half the particle spacing", r.summary));
