@@ -387,7 +387,8 @@ impl Observer for Laplace {
         vec![
             r,
             mean,
-            band / n.max(1) as f64,
+            // No interface particles, no circle: NaN, so the κ check cannot pass against 1/0.
+            if n > 0 { band / n as f64 } else { f64::NAN },
             spread,
             p_in - p_out,
             self.sigma / r,
@@ -650,5 +651,56 @@ impl Observer for Relaxation {
             basis: ASSUMED.into(),
         }));
         out
+    }
+}
+
+#[cfg(test)]
+mod laplace_tests {
+    use super::*;
+
+    /// A Laplace series of `rows` samples, each (κ mean, band radius).
+    fn series(obs: &Laplace, rows: &[(f64, f64)]) -> Series {
+        let mut columns = vec!["t".to_string()];
+        columns.extend(obs.columns());
+        let at = |name: &str| columns.iter().position(|c| c == name).unwrap();
+        let (kk, kb, kr) = (at("mean_kappa"), at("band_radius"), at("radius"));
+        let rows = rows
+            .iter()
+            .enumerate()
+            .map(|(i, &(k, band))| {
+                let mut row = vec![0.0; columns.len()];
+                row[0] = i as f64;
+                (row[kk], row[kb], row[kr]) = (k, band, 0.25);
+                row
+            })
+            .collect();
+        Series { columns, rows }
+    }
+
+    fn kappa_check(obs: &Laplace, rows: &[(f64, f64)]) -> Check {
+        let checks = obs.checks(&series(obs, rows));
+        checks
+            .into_iter()
+            .find(|c| c.id == "mean_curvature")
+            .unwrap()
+    }
+
+    /// κ is judged against the circle of the band, and a run with no interface particles
+    /// (no band, NaN) cannot pass against 1/0.
+    #[test]
+    fn the_curvature_check_reads_the_bands_circle_and_fails_without_a_band() {
+        let obs = Laplace {
+            phase: 1,
+            dx: 0.02,
+            sigma: 1.0,
+            h: 0.026,
+            two_phase: true,
+            rho0: 1.0,
+        };
+        let on_band = kappa_check(&obs, &[(1.0 / 0.24, 0.24); 5]);
+        assert!(on_band.pass, "{on_band:?}");
+        assert!((on_band.reference - 1.0 / 0.24).abs() < 1e-12);
+        let no_band = kappa_check(&obs, &[(0.0, f64::NAN); 5]);
+        assert!(!no_band.pass, "{no_band:?}");
     }
 }
