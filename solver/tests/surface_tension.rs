@@ -424,6 +424,53 @@ fn the_circle_fit_gives_lattice_drops_the_laplace_force() {
     );
 }
 
+/// The pressure jump the force field asks of a static drop: Σ_i m_i a_i·(c − x_i)/|c − x_i|
+/// / (2π |c − x_i|) over both phases, over σ/R with R the radius of the drop's area. Radial
+/// equilibrium, dp/dr = ρ a_r, integrated across the bands with each particle's force spread
+/// over its own circle, gives it; the drop that settles holds about this over the pressure
+/// gradient's lattice moment (0.985 for Wendland C2 on the hexagonal lattice at η = 1.3).
+fn demanded_jump_over_laplace(sim: &Simulation) -> f64 {
+    let f = &sim.fluid;
+    let c = V2::new(0.5, 0.5);
+    let (mut jump, mut area) = (0.0, 0.0);
+    for i in 0..f.len() {
+        let d = c - f.pos[i];
+        let r = d.norm();
+        jump += (f.mass[i] * sim.surface.accel[i]).dot(&(d / r)) / (2.0 * std::f64::consts::PI * r);
+        if f.phase[i] == 0 {
+            area += f.mass[i] / f.rho[i];
+        }
+    }
+    jump * (area / std::f64::consts::PI).sqrt()
+}
+
+#[test]
+fn on_the_hexagonal_lattice_the_circle_fit_asks_the_laplace_jump() {
+    let jump = |radius: f64, dx: f64, extra: &str| {
+        let mut case = drop_case(radius, dx, true, extra);
+        case.numerics.lattice = solver::case::LatticeKind::Hexagonal;
+        demanded_jump_over_laplace(&Simulation::new(&case).unwrap())
+    };
+    for (radius, dx) in [(0.25, 0.02), (0.15, 0.012), (0.25, 0.01)] {
+        let (circle, quadratic) = (jump(radius, dx, "curve = \"circle\""), jump(radius, dx, ""));
+        println!(
+            "R/Δx = {:.1}, R = {radius}: demanded jump / (σ/R) circle {circle:.4}, quadratic {quadratic:.4}",
+            radius / dx
+        );
+        if radius / dx < 20.0 {
+            // At R/Δx = 12.5 the circle asks σ/R within 1 %; the quadratic's curvature
+            // bias asks more than 2 % over it.
+            assert!((circle - 1.0).abs() < 0.01, "circle {circle}");
+            assert!(
+                quadratic > circle + 0.02,
+                "quadratic {quadratic}, circle {circle}"
+            );
+        } else {
+            assert!((circle - 1.0).abs() < 0.03, "circle {circle}");
+        }
+    }
+}
+
 #[test]
 fn the_fit_through_every_phase_reads_both_sides_alike() {
     // Through both bands the curve follows the interface itself, so the drop's and the
