@@ -408,6 +408,12 @@ pub enum KernelCorrection {
     /// 1999, Comput. Methods Appl. Mech. Engrg. 180:97-115, gradient correction), averaged over the pair
     /// ½(L_i + L_j) in the pair terms so that momentum stays conserved.
     BonetLok1999,
+    /// The same with one constant L for every particle: the inverse of the moment matrix of
+    /// a particle inside the case's full fill lattice (`numerics.lattice`, its kernel and
+    /// η), i.e. Bonet & Lok's L where the particles sit on that lattice. It undoes the
+    /// kernel's lattice moment (0.985 for Wendland C2 on the hexagonal lattice at η = 1.3)
+    /// and leaves the gradient as antisymmetric and as uniform as it is.
+    Lattice,
 }
 
 /// Pressure term of the momentum equation.

@@ -29,6 +29,7 @@
 //! Units: L m⁰ (V m² times ∇W 1/m³ times r m gives a dimensionless M).
 
 use crate::kernel::Kernel;
+use crate::lattice::Lattice;
 use crate::neighbours::ChunkedLists;
 use crate::particles::{Fluid, Sym2, WallParticles, V2};
 use rayon::prelude::*;
@@ -88,6 +89,33 @@ pub fn compute<K: Kernel>(
         });
 }
 
+/// `kernel_correction = "lattice"`: the inverse of the moment matrix M = Σ_j V (x_j − x_i) ⊗
+/// ∇_iW_ij of a particle inside the full `lattice` (every point within its support, V = a b,
+/// h = η Δx), the L of Bonet & Lok where the particles sit on that lattice; the unit where
+/// M is singular.
+pub fn lattice_correction<K: Kernel>(lattice: &Lattice, dx: f64, eta: f64) -> Sym2 {
+    let h = eta * dx;
+    let (a, b) = (lattice.a, lattice.b);
+    let origin = lattice.point(0, 0);
+    let n = (2.0 * h / a.min(b)).ceil() as i64 + 2;
+    let mut m = [0.0f64; 3];
+    for j in -n..=n {
+        for i in -n..=n {
+            let p = lattice.point(i, j);
+            let r = V2::new(origin[0] - p[0], origin[1] - p[1]);
+            let d = r.norm();
+            if d == 0.0 || d > 2.0 * h {
+                continue;
+            }
+            let vf = a * b * K::grad_factor(d, h);
+            m[0] -= vf * r.x * r.x;
+            m[1] -= vf * r.x * r.y;
+            m[2] -= vf * r.y * r.y;
+        }
+    }
+    inverse(m).unwrap_or([1.0, 0.0, 1.0])
+}
+
 /// w L + (1 − w) I for the moment matrix `m`, w from its fill (see the module's doc).
 pub fn blended(m: Sym2, full_divergence: f64) -> Sym2 {
     let Some(l) = inverse(m) else {
@@ -119,6 +147,79 @@ pub fn apply(l: &Sym2, g: V2) -> V2 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// On the square lattice at η = 1.5 Wendland C2's moment is 0.9974 (h/Δx 1.3: 0.9739),
+    /// on the hexagonal one at η = 1.3 0.9852: L is its inverse times the unit.
+    #[test]
+    fn the_lattice_correction_is_the_inverse_of_the_lattice_moment() {
+        use crate::kernel::WendlandC2;
+        let square = Lattice {
+            origin: [0.0, 0.0],
+            a: 0.1,
+            b: 0.1,
+            hexagonal: false,
+        };
+        let a = 0.1 * (2.0 / 3f64.sqrt()).sqrt();
+        let hexagonal = Lattice {
+            origin: [0.0, 0.0],
+            a,
+            b: a * 3f64.sqrt() / 2.0,
+            hexagonal: true,
+        };
+        for (lattice, eta, moment) in [
+            (square, 1.5, 0.9974),
+            (square, 1.3, 0.9739),
+            (hexagonal, 1.3, 0.9852),
+        ] {
+            let l = lattice_correction::<WendlandC2>(&lattice, 0.1, eta);
+            assert!((1.0 / l[0] - moment).abs() < 1e-4, "{l:?}");
+            assert!(
+                (l[0] - l[2]).abs() < 1e-12 * l[0] && l[1].abs() < 1e-12,
+                "{l:?}"
+            );
+        }
+    }
+
+    /// Inside the full hexagonal lattice the corrected gradient of a linear field is its
+    /// gradient, where the uncorrected one reads 0.985 of it.
+    #[test]
+    fn on_its_lattice_the_constant_correction_makes_the_gradient_of_a_linear_field_exact() {
+        use crate::kernel::WendlandC2;
+        let dx = 0.1;
+        let a = dx * (2.0 / 3f64.sqrt()).sqrt();
+        let lattice = Lattice {
+            origin: [0.0, 0.0],
+            a,
+            b: a * 3f64.sqrt() / 2.0,
+            hexagonal: true,
+        };
+        let (eta, grad) = (1.3, V2::new(3.0, -2.0));
+        let l = lattice_correction::<WendlandC2>(&lattice, dx, eta);
+        let h = eta * dx;
+        let xi = lattice.point(0, 0);
+        let (mut plain, mut corrected) = (V2::zeros(), V2::zeros());
+        for j in -8..=8 {
+            for i in -8..=8 {
+                let p = lattice.point(i, j);
+                let r = V2::new(xi[0] - p[0], xi[1] - p[1]);
+                if r.norm() == 0.0 || r.norm() > 2.0 * h {
+                    continue;
+                }
+                let g = r * WendlandC2::grad_factor(r.norm(), h);
+                let df = -grad.dot(&r); // f_j − f_i
+                plain += g * (lattice.a * lattice.b * df);
+                corrected += apply(&l, g) * (lattice.a * lattice.b * df);
+            }
+        }
+        assert!(
+            (plain - grad * 0.9852).norm() < 1e-3 * grad.norm(),
+            "{plain}"
+        );
+        assert!(
+            (corrected - grad).norm() < 1e-12 * grad.norm(),
+            "{corrected}"
+        );
+    }
 
     #[test]
     fn the_inverse_of_a_symmetric_matrix_times_it_is_the_unit() {

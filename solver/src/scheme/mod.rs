@@ -461,8 +461,13 @@ impl Simulation {
             );
             pressure::split_walls(s.pressure_split, s.gravity, &mut self.walls);
             lap(&mut st.eos_and_walls);
-            if s.kernel_correction {
-                kernel_correction::compute::<K>(
+            match (s.kernel_correction, s.lattice_correction) {
+                (true, Some(l)) => {
+                    let out = &mut self.derived.kernel_correction;
+                    out.clear();
+                    out.resize(self.fluid.len(), l);
+                }
+                (true, None) => kernel_correction::compute::<K>(
                     s.full_lattice_divergence,
                     &self.fluid,
                     &self.derived.volume,
@@ -470,7 +475,8 @@ impl Simulation {
                     &self.neighbours.fluid_wall,
                     &self.walls,
                     &mut self.derived.kernel_correction,
-                );
+                ),
+                (false, _) => {}
             }
             lap(&mut st.eos_and_walls);
             surface_stage::<K>(

@@ -34,6 +34,9 @@ pub struct Settings {
     pub renormalised_diffusion: bool,
     /// Whether the force stage corrects the kernel's gradient (Bonet & Lok 1999).
     pub kernel_correction: bool,
+    /// With `kernel_correction = "lattice"`, the one L every particle takes
+    /// ([`super::kernel_correction::lattice_correction`]).
+    pub lattice_correction: Option<crate::particles::Sym2>,
     /// Time integrator.
     pub integrator: Integrator,
     /// Verlet: an Euler step every this many steps.
@@ -120,7 +123,13 @@ impl Settings {
         };
         let renormalised_diffusion = n.density_diffusion > 0.0
             && n.density_diffusion_form == DensityDiffusionForm::Antuono2010;
-        let kernel_correction = n.kernel_correction == KernelCorrection::BonetLok1999;
+        let kernel_correction = n.kernel_correction != KernelCorrection::None;
+        let lattice_correction = (n.kernel_correction == KernelCorrection::Lattice).then(|| {
+            let lattice = crate::lattice::Lattice::of(case);
+            crate::with_kernel!(n.kernel, K => {
+                super::kernel_correction::lattice_correction::<K>(&lattice, n.dx, n.eta)
+            })
+        });
         let axes = case.periodic_axes();
         Settings {
             kernel: n.kernel,
@@ -134,6 +143,7 @@ impl Settings {
             density_diffusion: n.density_diffusion,
             renormalised_diffusion,
             kernel_correction,
+            lattice_correction,
             integrator: n.integrator,
             verlet_reset: n.verlet_reset,
             step: case.time.step.clone(),

@@ -146,13 +146,29 @@ impl Registered {
         r
     }
 
-    /// This case with another surface-tension model: named `<name>-<model>`, the model
-    /// override appended to the variant (the scorecard's columns).
+    /// This case with another surface-tension model: named `<name>-<model>`, its
+    /// `[physics.surface_tension]` replaced by that model with the file's σ (the options of
+    /// the file's own model, e.g. `curve`, are not the other model's), appended to the
+    /// variant (the scorecard's columns).
     pub fn with_model(&self, model: &str) -> Registered {
+        let sigma = self
+            .toml
+            .parse::<toml::Table>()
+            .ok()
+            .and_then(|t| {
+                t.get("physics")?
+                    .get("surface_tension")?
+                    .get("sigma")?
+                    .as_float()
+            })
+            .unwrap_or_else(|| panic!("{} has no [physics.surface_tension] sigma", self.file));
         let mut r = self.clone();
         r.name = leak(format!("{}-{model}", self.name));
         r.summary = leak(format!("{}; {model} surface tension", self.summary));
-        r.variant.push(set("physics.surface_tension.model", model));
+        r.variant.push(set(
+            "physics.surface_tension",
+            format!("{{ model = \"{model}\", sigma = {sigma:?} }}"),
+        ));
         r
     }
 }

@@ -124,11 +124,26 @@ pub fn register() -> Vec<Registered> {
         }
     }
     out.push(Registered {
+        name: "laplace-drop-medium-quadratic",
+        summary: "static drop in a second fluid, Laplace law, medium resolution; the paper's quadratic local curve (Eq. 12) instead of the file's circle",
+        file: "validation/cases/laplace-drop.toml",
+        toml: LAPLACE,
+        variant: vec![set("physics.surface_tension.curve", "quadratic")],
+        profile: laplace_level::<1>,
+        observer: |c| Box::new(Laplace::new(c, 0)),
+    });
+    // The paper's kernel as it is: without the file's lattice correction, which would undo
+    // the kernel's gradient deficit this case is there to show (its `-bonet-lok1999`
+    // variant corrects it per particle).
+    out.push(Registered {
         name: "laplace-drop-zhang2022-kernel",
         summary: "static two-phase drop with the paper's kernel (Eq. 9), medium resolution",
         file: "validation/cases/laplace-drop.toml",
         toml: LAPLACE,
-        variant: vec![set("numerics.kernel", "zhang2022")],
+        variant: vec![
+            set("numerics.kernel", "zhang2022"),
+            set("numerics.kernel_correction", "none"),
+        ],
         profile: laplace_level::<1>,
         observer: |c| Box::new(Laplace::new(c, 0)),
     });
