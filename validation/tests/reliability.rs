@@ -122,11 +122,71 @@ fn a_checkpoint_from_another_case_or_version_is_refused() {
     let _ = std::fs::remove_dir_all(&a);
 }
 
-/// Every quick case gives identical probes and final states with 1, 2 and 4 threads, and
-/// on a rerun with two cases side by side (`--jobs 2`, one thread each). The four runs run
-/// at the same time (results must not depend on the machine's load either).
+/// `all --profile quick --shard I/2` for both halves into `out`, then `report --out out`
+/// (which merges them).
+fn sharded_quick_run(out: &Path) {
+    for shard in ["1/2", "2/2"] {
+        let st = bin()
+            .args([
+                "all",
+                "--profile",
+                "quick",
+                "--quiet",
+                "--shard",
+                shard,
+                "--out",
+            ])
+            .arg(out)
+            .status()
+            .unwrap();
+        assert!(matches!(st.code(), Some(0..=2)), "shard {shard}: {st}");
+    }
+    let st = bin().args(["report", "--out"]).arg(out).status().unwrap();
+    assert!(st.success(), "report of the shards: {st}");
+}
+
+/// The summary of two merged shards equals an unsharded run's, case by case.
+fn assert_same_summaries(sharded: &Path, whole: &Path) {
+    let load = |d: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap()
+    };
+    let (sa, sb) = (load(sharded), load(whole));
+    let (ca, cb) = (
+        sa["cases"].as_array().unwrap(),
+        sb["cases"].as_array().unwrap(),
+    );
+    assert_eq!(ca.len(), cb.len());
+    for (x, y) in ca.iter().zip(cb) {
+        for key in [
+            "case",
+            "status",
+            "particles",
+            "steps",
+            "sim_time",
+            "checks",
+            "divergence",
+            "dx",
+        ] {
+            assert_eq!(
+                x[key], y[key],
+                "{}: `{key}` differs in the shards",
+                x["case"]
+            );
+        }
+    }
+}
+
+/// Every quick case gives identical probes and final states with 1, 2 and 4 threads, on a
+/// rerun with two cases side by side (`--jobs 2`, one thread each), and split into two
+/// shards merged by `report` (the same summary too). The runs run at the same time
+/// (results must not depend on the machine's load either).
 #[test]
-fn every_quick_case_is_identical_across_thread_counts_and_reruns() {
+fn every_quick_case_is_identical_across_thread_counts_reruns_and_shards() {
+    let shards = tmp("shards");
+    let sharding = {
+        let d = shards.clone();
+        std::thread::spawn(move || sharded_quick_run(&d))
+    };
     let started: Vec<(String, PathBuf, std::process::Child)> = [
         ("1", "1", "t1"),
         ("2", "1", "t2"),
@@ -154,7 +214,7 @@ fn every_quick_case_is_identical_across_thread_counts_and_reruns() {
         (format!("{t} threads, {j} jobs"), d, child)
     })
     .collect();
-    let runs: Vec<(String, PathBuf)> = started
+    let mut runs: Vec<(String, PathBuf)> = started
         .into_iter()
         .map(|(what, d, mut child)| {
             let st = child.wait().unwrap();
@@ -162,6 +222,9 @@ fn every_quick_case_is_identical_across_thread_counts_and_reruns() {
             (what, d)
         })
         .collect();
+    sharding.join().expect("the sharded run");
+    assert_same_summaries(&shards, &runs[0].1);
+    runs.push(("two shards".into(), shards));
     let names: Vec<&str> = validation::cases::registry()
         .iter()
         .map(|r| r.name)
