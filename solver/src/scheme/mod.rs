@@ -461,13 +461,15 @@ impl Simulation {
             );
             pressure::split_walls(s.pressure_split, s.gravity, &mut self.walls);
             lap(&mut st.eos_and_walls);
-            match (s.kernel_correction, s.lattice_correction) {
-                (true, Some(l)) => {
-                    let out = &mut self.derived.kernel_correction;
+            if let Some(l) = s.lattice_correction {
+                // One value for every particle: written once, whatever their order.
+                let out = &mut self.derived.kernel_correction;
+                if out.len() != self.fluid.len() {
                     out.clear();
                     out.resize(self.fluid.len(), l);
                 }
-                (true, None) => kernel_correction::compute::<K>(
+            } else if s.kernel_correction {
+                kernel_correction::compute::<K>(
                     s.full_lattice_divergence,
                     &self.fluid,
                     &self.derived.volume,
@@ -475,8 +477,7 @@ impl Simulation {
                     &self.neighbours.fluid_wall,
                     &self.walls,
                     &mut self.derived.kernel_correction,
-                ),
-                (false, _) => {}
+                );
             }
             lap(&mut st.eos_and_walls);
             surface_stage::<K>(

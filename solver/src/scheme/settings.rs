@@ -32,7 +32,8 @@ pub struct Settings {
     pub density_diffusion: f64,
     /// Whether the diffusion uses the renormalised density gradient (Antuono et al. 2010).
     pub renormalised_diffusion: bool,
-    /// Whether the force stage corrects the kernel's gradient (Bonet & Lok 1999).
+    /// Whether the force stage corrects the kernel's gradient (Bonet & Lok 1999, per particle
+    /// or with `lattice_correction`'s one L).
     pub kernel_correction: bool,
     /// With `kernel_correction = "lattice"`, the one L every particle takes
     /// ([`super::kernel_correction::lattice_correction`]).

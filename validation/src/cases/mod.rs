@@ -147,15 +147,20 @@ impl Registered {
     }
 
     /// This case with another surface-tension model: named `<name>-<model>`, its
-    /// `[physics.surface_tension]` replaced by that model with the file's σ (the options of
+    /// `[physics.surface_tension]` replaced by that model with the case's σ (the options of
     /// the file's own model, e.g. `curve`, are not the other model's), appended to the
     /// variant (the scorecard's columns).
     pub fn with_model(&self, model: &str) -> Registered {
-        let sigma = self
-            .toml
-            .parse::<toml::Table>()
-            .ok()
-            .and_then(|t| {
+        // σ as the variant leaves it (its last override of σ, else the file's).
+        let overridden = self
+            .variant
+            .iter()
+            .rev()
+            .find(|(k, _)| k == "physics.surface_tension.sigma")
+            .and_then(|(_, v)| v.parse::<f64>().ok());
+        let sigma = overridden
+            .or_else(|| {
+                let t = self.toml.parse::<toml::Table>().ok()?;
                 t.get("physics")?
                     .get("surface_tension")?
                     .get("sigma")?
