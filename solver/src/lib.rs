@@ -67,6 +67,7 @@ pub mod neighbours;
 pub mod particles;
 pub mod periodic;
 pub mod phases;
+pub mod projection;
 pub mod scatter;
 pub mod scheme;
 pub mod setup;

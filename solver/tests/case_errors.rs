@@ -257,6 +257,21 @@ const EDITS: &[(&str, &str, &str)] = &[
         "[initial.hydrostatic]\nphase = \"oil\"\nsurface = 1.0\n[time]",
     ),
     (
+        "projection grid finer than the particles",
+        "[time]",
+        "[initial.projection]\ncell = 0.5\n[time]",
+    ),
+    (
+        "projection without passes",
+        "[time]",
+        "[initial.projection]\npasses = 0\n[time]",
+    ),
+    (
+        "projection with periodic sides",
+        "walls = { sides = [\"left\", \"right\", \"bottom\", \"top\"] }",
+        "walls = { sides = [\"bottom\", \"top\"] }\nboundaries = { periodic = [[\"left\", \"right\"]] }\n[initial.projection]",
+    ),
+    (
         "periodic sides that do not pair",
         "walls = { sides = [\"left\", \"right\", \"bottom\", \"top\"] }",
         "walls = { sides = [\"bottom\", \"top\"] }\nboundaries = { periodic = [[\"left\", \"top\"]] }",

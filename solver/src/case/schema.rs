@@ -317,6 +317,33 @@ pub struct Initial {
     /// Hydrostatic initial pressure under gravity, if set.
     #[serde(default)]
     pub hydrostatic: Option<Hydrostatic>,
+    /// Correct the initial pressure so that the first accelerations are divergence-free
+    /// (`crate::projection`), if set.
+    #[serde(default)]
+    pub projection: Option<Projection>,
+}
+
+/// The initial pressure's projection (`crate::projection`): a pressure correction p′ solved
+/// on a grid over the domain box and added to every particle's pressure (its density and
+/// mass follow through its EOS; in a box full of fluid a constant keeps the total mass),
+/// then the rates recomputed, `passes` times.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Projection {
+    /// Grid spacing in units of Δx.
+    #[serde(default = "default_projection_cell")]
+    pub cell: f64,
+    /// How many times the correction is solved and the rates recomputed.
+    #[serde(default = "default_projection_passes")]
+    pub passes: usize,
+}
+
+fn default_projection_cell() -> f64 {
+    2.0
+}
+
+fn default_projection_passes() -> usize {
+    3
 }
 
 /// Hydrostatic initial state: the pressure of a column of `phase` whose free surface is at

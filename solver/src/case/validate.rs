@@ -465,6 +465,26 @@ impl Case {
             }
             finite(file, "initial.hydrostatic.surface", h.surface)?;
         }
+        if let Some(p) = &self.initial.projection {
+            let key = "initial.projection";
+            if !(p.cell.is_finite() && p.cell >= 1.0) {
+                return bad(
+                    file,
+                    &format!("{key}.cell"),
+                    format!("must be at least 1 (a grid spacing in Δx), got {}", p.cell),
+                );
+            }
+            if !(1..=20).contains(&p.passes) {
+                return bad(
+                    file,
+                    &format!("{key}.passes"),
+                    format!("must be 1 to 20, got {}", p.passes),
+                );
+            }
+            if !self.boundaries.periodic.is_empty() {
+                return bad(file, key, "is not available with boundaries.periodic (the grid has walls or a free surface at every side)".into());
+            }
+        }
         Ok(())
     }
 }

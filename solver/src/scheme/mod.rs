@@ -28,6 +28,7 @@
 
 pub mod density_gradient;
 pub mod forces;
+mod initial_projection;
 pub mod kernel_correction;
 pub mod list_reuse;
 pub mod pressure;
@@ -193,6 +194,9 @@ pub struct Simulation {
     /// The time-step extremes of the current state, from the health check that ended the last
     /// step (cleared whenever the derivatives are recomputed).
     next_extremes: Option<StateExtremes>,
+    /// With `[initial.projection]`: the RMS grid divergence of the acceleration field at
+    /// t = 0 before each projection pass and after the last, 1/s² (`crate::projection`).
+    pub projection_divergence: Vec<f64>,
 }
 
 impl Simulation {
@@ -230,8 +234,12 @@ impl Simulation {
             stage: StageSeconds::default(),
             guard_events: 0,
             next_extremes: None,
+            projection_divergence: Vec::new(),
         };
         sim.compute_derivatives();
+        if let Some(pr) = sim.case.initial.projection.clone() {
+            sim.project_initial_pressure(&pr);
+        }
         Ok(sim)
     }
 

@@ -194,6 +194,18 @@ impl Running<'_> {
         }
         let mut sim = Simulation::new_named(&self.case, file).map_err(|e| e.to_string())?;
         crate::ensemble::perturb(&mut sim, member);
+        if !sim.projection_divergence.is_empty() && !display.is_quiet() {
+            let d: Vec<String> = sim
+                .projection_divergence
+                .iter()
+                .map(|v| format!("{v:.3e}"))
+                .collect();
+            display.println(&format!(
+                "  {}: initial projection, RMS grid divergence of a before each pass and after the last: {} 1/s²\n",
+                self.name,
+                d.join(" → ")
+            ));
+        }
         let mut record = Record {
             series: Series {
                 columns,
