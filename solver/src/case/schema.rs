@@ -343,7 +343,7 @@ fn default_projection_cell() -> f64 {
 }
 
 fn default_projection_passes() -> usize {
-    3
+    8
 }
 
 /// Hydrostatic initial state: the pressure of a column of `phase` whose free surface is at
