@@ -6,10 +6,11 @@
 //!
 //! A weakly compressible run carries an acoustic ring on v_c: the closed box's fundamental
 //! mode, period T_a = 2L/c0 (L the box's longer side, c0 the liquid's sound speed), which
-//! the incompressible benchmark has not. Beside the quantities read from the raw series, the
-//! largest rise velocity and its time are also read from v_c averaged over T_a
-//! ([`crate::metrics::window::period_mean`]), and the whole curves are compared with the
-//! groups' mean (RMS over the run) against the groups' own spread.
+//! the incompressible benchmark has not (the case file projects the initial pressure, which
+//! takes most of the ring a start from the column gives). Beside the quantities read from
+//! the raw series, the largest rise velocity and its time are also read from v_c averaged
+//! over T_a ([`crate::metrics::window::period_mean`]), and the whole curves are compared with
+//! the groups' mean (RMS over the run) against the groups' own spread.
 
 use super::{
     body, body_shape, leak, set, unresolved_if_broken, Observer, Profile, Registered, Series,
