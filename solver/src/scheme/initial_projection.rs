@@ -15,8 +15,7 @@ impl Simulation {
         let d = &self.case.domain;
         let grid = Grid::fitted(d.min, d.max, pr.cell * self.case.numerics.dx);
         for _ in 0..pr.passes {
-            let f = &self.fluid;
-            let vol: Vec<f64> = f.mass.iter().zip(&f.rho).map(|(m, r)| m / r).collect();
+            let (f, vol) = (&self.fluid, self.volumes());
             let c = projection::correction(&grid, &f.pos, &vol, &f.rho, &f.acc);
             self.projection_divergence.push(c.divergence_rms);
             let shift = if c.enclosed {
@@ -27,11 +26,16 @@ impl Simulation {
             self.add_pressure(&vol, &c.p, shift);
             self.compute_derivatives();
         }
-        let f = &self.fluid;
-        let vol: Vec<f64> = f.mass.iter().zip(&f.rho).map(|(m, r)| m / r).collect();
+        let (f, vol) = (&self.fluid, self.volumes());
         self.projection_divergence.push(projection::divergence_rms(
             &grid, &f.pos, &vol, &f.rho, &f.acc,
         ));
+    }
+
+    /// Each particle's volume m/ρ, m² (its lattice cell's area).
+    fn volumes(&self) -> Vec<f64> {
+        let f = &self.fluid;
+        f.mass.iter().zip(&f.rho).map(|(m, r)| m / r).collect()
     }
 
     /// The pressure of each particle raised by `dp + shift`, its density and mass (ρ × its

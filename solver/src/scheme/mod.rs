@@ -200,7 +200,8 @@ pub struct Simulation {
 }
 
 impl Simulation {
-    /// Builds particles from a validated case and computes the initial derivatives.
+    /// Builds particles from a validated case and computes the initial derivatives (after
+    /// the initial pressure's projection when the case asks for it, `[initial.projection]`).
     pub fn new(case: &Case) -> Result<Simulation, CaseError> {
         Self::new_named(case, "<case>")
     }
