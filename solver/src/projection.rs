@@ -8,7 +8,7 @@
 //! a onto divergence-free fields (Chorin 1968, Math. Comp. 22:745; in its variable-density
 //! form, e.g. Bell & Marcus 1992, J. Comput. Phys. 101:334): the p′ with
 //!
-//!   ∇·((1/ρ) ∇p′) = ∇·a,   (1/ρ) ∂p′/∂n = 0 at walls,   p′ = 0 where there is no fluid,
+//!   ∇·((1/ρ) ∇p′) = ∇·a,   (1/ρ) ∂p′/∂n = 0 at the box's sides,   p′ = 0 where there is no fluid,
 //!
 //! after which a − ∇p′/ρ has no divergence. It is solved here on a cell-centred grid of
 //! spacing `cell` × Δx fitted to the domain box (a MAC discretisation: face coefficients
@@ -227,24 +227,29 @@ impl Problem {
         d
     }
 
-    /// Whether no cell lacks fluid: walls all round, p′ fixed only up to a constant.
+    /// Whether every cell holds fluid: every side of the box is then a no-flux face and p′ is
+    /// fixed only up to a constant.
     fn enclosed(&self) -> bool {
         self.fluid.iter().all(|&f| f)
     }
 
     /// RMS of the divergence over the fluid cells, 1/s².
     fn divergence_rms(&self) -> f64 {
-        let (s, n) = self
-            .div
-            .iter()
-            .zip(&self.fluid)
-            .filter(|(_, &f)| f)
-            .fold((0.0, 0usize), |(s, n), (d, _)| (s + d * d, n + 1));
-        if n == 0 {
-            0.0
-        } else {
-            (s / n as f64).sqrt()
-        }
+        rms_over_fluid(&self.div, &self.fluid)
+    }
+}
+
+/// RMS of `v` over the cells that hold fluid (0 where none does).
+fn rms_over_fluid(v: &[f64], fluid: &[bool]) -> f64 {
+    let (s, n) = v
+        .iter()
+        .zip(fluid)
+        .filter(|(_, &f)| f)
+        .fold((0.0, 0usize), |(s, n), (d, _)| (s + d * d, n + 1));
+    if n == 0 {
+        0.0
+    } else {
+        (s / n as f64).sqrt()
     }
 }
 
@@ -311,7 +316,8 @@ fn solve(pr: &Problem, b: &[f64]) -> Vec<f64> {
 pub struct Correction {
     /// p′ at each particle, Pa (mean-free over the fluid cells when `enclosed`).
     pub p: Vec<f64>,
-    /// Walls all round and fluid in every cell: p′ is fixed only up to a constant.
+    /// Fluid in every cell (every side of the box a no-flux face): p′ is fixed only up to a
+    /// constant.
     pub enclosed: bool,
     /// RMS over the fluid cells of the grid divergence of a, 1/s².
     pub divergence_rms: f64,
@@ -328,12 +334,8 @@ pub fn correction(grid: &Grid, pos: &[V2], vol: &[f64], rho: &[f64], acc: &[V2])
     let pc = solve(&pr, &b);
     let mut ap = vec![0.0; pc.len()];
     pr.apply(&pc, &mut ap);
-    let residual = Problem {
-        div: pr.div.iter().zip(&ap).map(|(d, a)| d + a).collect(),
-        faces: Vec::new(),
-        beta: Vec::new(),
-        fluid: pr.fluid.clone(),
-    };
+    // The divergence left on the grid: ∇·a − ∇·((1/ρ)∇p′) = div + A p′.
+    let residual: Vec<f64> = pr.div.iter().zip(&ap).map(|(d, a)| d + a).collect();
     let p = pos
         .iter()
         .map(|&x| {
@@ -347,7 +349,7 @@ pub fn correction(grid: &Grid, pos: &[V2], vol: &[f64], rho: &[f64], acc: &[V2])
         p,
         enclosed: pr.enclosed(),
         divergence_rms: pr.divergence_rms(),
-        residual_rms: residual.divergence_rms(),
+        residual_rms: rms_over_fluid(&residual, &pr.fluid),
     }
 }
 

@@ -332,7 +332,7 @@ pub fn compute<K: Kernel>(
         } else {
             &[]
         },
-        correction: if s.kernel_correction {
+        correction: if s.kernel_correction.is_on() {
             &inp.derived.kernel_correction[..]
         } else {
             &[]
@@ -383,7 +383,7 @@ pub fn compute<K: Kernel>(
 /// viscosity, uniform h, the diffusion's form and the kernel correction.
 fn fluid_pass(s: &Settings, cols: &PairCols, nb: &ChunkedLists, pair_sums: &mut BlockScatter) {
     let (form, visc, uniform) = (s.pressure_form, s.viscosity, s.h_uniform.is_some());
-    let (renormalised, corrected) = (s.renormalised_diffusion, s.kernel_correction);
+    let (renormalised, corrected) = (s.renormalised_diffusion, s.kernel_correction.is_on());
     // Lists are in increasing index order, so the pairs with j > i are a suffix (all of
     // it when the lists hold only the later neighbours), which the search noted.
     let later = |i: usize| nb.later_with(i);

@@ -39,7 +39,7 @@ pub mod viscous_transpose;
 
 pub use crate::phases::PhaseConsts;
 pub use crate::shifting;
-pub use settings::Settings;
+pub use settings::{GradientCorrection, Settings};
 
 use crate::boundary::adami2012;
 use crate::case::{Case, Integrator, StepControl, Viscosity};
@@ -470,15 +470,16 @@ impl Simulation {
             );
             pressure::split_walls(s.pressure_split, s.gravity, &mut self.walls);
             lap(&mut st.eos_and_walls);
-            if let Some(l) = s.lattice_correction {
-                // One value for every particle: written once, whatever their order.
-                let out = &mut self.derived.kernel_correction;
-                if out.len() != self.fluid.len() {
-                    out.clear();
-                    out.resize(self.fluid.len(), l);
+            match s.kernel_correction {
+                GradientCorrection::Constant(l) => {
+                    // One value for every particle: written once, whatever their order.
+                    let out = &mut self.derived.kernel_correction;
+                    if out.len() != self.fluid.len() {
+                        out.clear();
+                        out.resize(self.fluid.len(), l);
+                    }
                 }
-            } else if s.kernel_correction {
-                kernel_correction::compute::<K>(
+                GradientCorrection::PerParticle => kernel_correction::compute::<K>(
                     s.full_lattice_divergence,
                     &self.fluid,
                     &self.derived.volume,
@@ -486,7 +487,8 @@ impl Simulation {
                     &self.neighbours.fluid_wall,
                     &self.walls,
                     &mut self.derived.kernel_correction,
-                );
+                ),
+                GradientCorrection::None => {}
             }
             lap(&mut st.eos_and_walls);
             surface_stage::<K>(

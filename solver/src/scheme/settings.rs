@@ -8,6 +8,26 @@ use crate::kernel::KernelKind;
 use crate::particles::V2;
 use crate::surface::zhang2022;
 
+/// The kernel gradient correction (`numerics.kernel_correction`,
+/// [`super::kernel_correction`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GradientCorrection {
+    /// None.
+    None,
+    /// Bonet & Lok's L_i, computed per particle every evaluation.
+    PerParticle,
+    /// One L for every particle, that of the case's fill lattice
+    /// ([`super::kernel_correction::lattice_correction`]).
+    Constant(crate::particles::Sym2),
+}
+
+impl GradientCorrection {
+    /// Whether the stages read the correction column.
+    pub fn is_on(self) -> bool {
+        self != GradientCorrection::None
+    }
+}
+
 /// Every setting a stage reads, taken from the case once.
 #[derive(Debug, Clone)]
 pub struct Settings {
@@ -32,12 +52,8 @@ pub struct Settings {
     pub density_diffusion: f64,
     /// Whether the diffusion uses the renormalised density gradient (Antuono et al. 2010).
     pub renormalised_diffusion: bool,
-    /// Whether the force stage corrects the kernel's gradient (Bonet & Lok 1999, per particle
-    /// or with `lattice_correction`'s one L).
-    pub kernel_correction: bool,
-    /// With `kernel_correction = "lattice"`, the one L every particle takes
-    /// ([`super::kernel_correction::lattice_correction`]).
-    pub lattice_correction: Option<crate::particles::Sym2>,
+    /// The kernel gradient correction the stages apply.
+    pub kernel_correction: GradientCorrection,
     /// Time integrator.
     pub integrator: Integrator,
     /// Verlet: an Euler step every this many steps.
@@ -124,13 +140,16 @@ impl Settings {
         };
         let renormalised_diffusion = n.density_diffusion > 0.0
             && n.density_diffusion_form == DensityDiffusionForm::Antuono2010;
-        let kernel_correction = n.kernel_correction != KernelCorrection::None;
-        let lattice_correction = (n.kernel_correction == KernelCorrection::Lattice).then(|| {
-            let lattice = crate::lattice::Lattice::of(case);
-            crate::with_kernel!(n.kernel, K => {
-                super::kernel_correction::lattice_correction::<K>(&lattice, n.dx, n.eta)
-            })
-        });
+        let kernel_correction = match n.kernel_correction {
+            KernelCorrection::None => GradientCorrection::None,
+            KernelCorrection::BonetLok1999 => GradientCorrection::PerParticle,
+            KernelCorrection::Lattice => {
+                let lattice = crate::lattice::Lattice::of(case);
+                GradientCorrection::Constant(crate::with_kernel!(n.kernel, K => {
+                    super::kernel_correction::lattice_correction::<K>(&lattice, n.dx, n.eta)
+                }))
+            }
+        };
         let axes = case.periodic_axes();
         Settings {
             kernel: n.kernel,
@@ -144,7 +163,6 @@ impl Settings {
             density_diffusion: n.density_diffusion,
             renormalised_diffusion,
             kernel_correction,
-            lattice_correction,
             integrator: n.integrator,
             verlet_reset: n.verlet_reset,
             step: case.time.step.clone(),
@@ -160,7 +178,7 @@ impl Settings {
                 && n.shifting.is_none()
                 && n.transport_velocity.is_none()
                 && !renormalised_diffusion
-                && !kernel_correction
+                && !kernel_correction.is_on()
                 && !n.viscosity_transpose,
             shifting: n.shifting.clone(),
             transport_velocity: n.transport_velocity.as_ref().map(|t| {
