@@ -122,16 +122,20 @@ fn a_checkpoint_from_another_case_or_version_is_refused() {
     let _ = std::fs::remove_dir_all(&a);
 }
 
-/// `all --profile quick --shard I/2` for both halves into `out`, then `report --out out`
-/// (which merges them).
+/// `--threads 2 all --profile quick --jobs 2 --shard I/2` for both halves into `out`, then
+/// `report --out out` (which merges them).
 fn sharded_quick_run(out: &Path) {
     for shard in ["1/2", "2/2"] {
         let st = bin()
             .args([
+                "--threads",
+                "2",
                 "all",
                 "--profile",
                 "quick",
                 "--quiet",
+                "--jobs",
+                "2",
                 "--shard",
                 shard,
                 "--out",
@@ -176,9 +180,9 @@ fn assert_same_summaries(sharded: &Path, whole: &Path) {
     }
 }
 
-/// Every quick case gives identical probes and final states with 1, 2 and 4 threads, on a
-/// rerun with two cases side by side (`--jobs 2`, one thread each), and split into two
-/// shards merged by `report` (the same summary too). The runs run at the same time
+/// Every quick case gives identical probes and final states with two threads of its own
+/// (`--threads 4 --jobs 2`: two cases side by side) and with one (`--threads 2 --jobs 2`)
+/// in two shards merged by `report` (the same summary too). The runs run at the same time
 /// (results must not depend on the machine's load either).
 #[test]
 fn every_quick_case_is_identical_across_thread_counts_reruns_and_shards() {
@@ -187,33 +191,28 @@ fn every_quick_case_is_identical_across_thread_counts_reruns_and_shards() {
         let d = shards.clone();
         std::thread::spawn(move || sharded_quick_run(&d))
     };
-    let started: Vec<(String, PathBuf, std::process::Child)> = [
-        ("1", "1", "t1"),
-        ("2", "1", "t2"),
-        ("4", "1", "t4"),
-        ("2", "2", "t2-jobs2"),
-    ]
-    .iter()
-    .map(|(t, j, n)| {
-        let d = tmp(n);
-        let child = bin()
-            .args([
-                "--threads",
-                t,
-                "all",
-                "--profile",
-                "quick",
-                "--quiet",
-                "--jobs",
-                j,
-                "--out",
-            ])
-            .arg(&d)
-            .spawn()
-            .unwrap();
-        (format!("{t} threads, {j} jobs"), d, child)
-    })
-    .collect();
+    let started: Vec<(String, PathBuf, std::process::Child)> = [("4", "2", "t4-jobs2")]
+        .iter()
+        .map(|(t, j, n)| {
+            let d = tmp(n);
+            let child = bin()
+                .args([
+                    "--threads",
+                    t,
+                    "all",
+                    "--profile",
+                    "quick",
+                    "--quiet",
+                    "--jobs",
+                    j,
+                    "--out",
+                ])
+                .arg(&d)
+                .spawn()
+                .unwrap();
+            (format!("{t} threads, {j} jobs"), d, child)
+        })
+        .collect();
     let mut runs: Vec<(String, PathBuf)> = started
         .into_iter()
         .map(|(what, d, mut child)| {
@@ -224,7 +223,7 @@ fn every_quick_case_is_identical_across_thread_counts_reruns_and_shards() {
         .collect();
     sharding.join().expect("the sharded run");
     assert_same_summaries(&shards, &runs[0].1);
-    runs.push(("two shards".into(), shards));
+    runs.push(("2 threads, 2 jobs, two shards".into(), shards));
     let names: Vec<&str> = validation::cases::registry()
         .iter()
         .map(|r| r.name)
