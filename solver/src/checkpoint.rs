@@ -148,8 +148,8 @@ pub fn from_bytes(
     if text != case.to_toml().as_bytes() {
         return Err(CheckpointError::OtherCase(file.to_string()));
     }
-    let mut sim =
-        Simulation::new(case).map_err(|_| CheckpointError::OtherCase(file.to_string()))?;
+    let mut sim = Simulation::unprojected(case, file)
+        .map_err(|_| CheckpointError::OtherCase(file.to_string()))?;
     let time = r.f64().ok_or_else(corrupt)?;
     let step = r.u64().ok_or_else(corrupt)?;
     let last_dt = r.f64().ok_or_else(corrupt)?;

@@ -157,3 +157,35 @@ fn under_a_free_surface_the_projection_builds_the_column_from_a_uniform_pressure
         "divergence before and after the passes {d:?}"
     );
 }
+
+/// A checkpoint of a projected run restores the projected state as it was written and does
+/// not project again (the restored columns are the run's, not a new start's): the resumed
+/// run goes on bitwise as the run that wrote it.
+#[test]
+fn a_checkpoint_of_a_projected_run_resumes_bitwise_without_projecting_again() {
+    let c = bubble_box("[initial.projection]\npasses = 2");
+    let mut sim = Simulation::new(&c).unwrap();
+    assert_eq!(sim.projection_divergence.len(), 3);
+    for _ in 0..3 {
+        sim.step().unwrap();
+    }
+    let bytes = solver::checkpoint::to_bytes(&sim, b"");
+    for _ in 0..3 {
+        sim.step().unwrap();
+    }
+    let (mut back, _) = solver::checkpoint::from_bytes(&c, &bytes, "ck").unwrap();
+    assert!(back.projection_divergence.is_empty(), "projected again");
+    for _ in 0..3 {
+        back.step().unwrap();
+    }
+    let bits = |s: &Simulation| -> Vec<u64> {
+        s.fluid
+            .pos
+            .iter()
+            .chain(&s.fluid.vel)
+            .flat_map(|v| [v.x.to_bits(), v.y.to_bits()])
+            .chain(s.fluid.rho.iter().map(|r| r.to_bits()))
+            .collect()
+    };
+    assert_eq!(bits(&sim), bits(&back));
+}

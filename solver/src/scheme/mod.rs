@@ -208,6 +208,17 @@ impl Simulation {
 
     /// As [`Simulation::new`], naming the case file in set-up errors.
     pub fn new_named(case: &Case, file: &str) -> Result<Simulation, CaseError> {
+        let mut sim = Self::unprojected(case, file)?;
+        if let Some(pr) = sim.case.initial.projection.clone() {
+            sim.project_initial_pressure(&pr);
+        }
+        Ok(sim)
+    }
+
+    /// The particles of a validated case with their first derivatives, without the initial
+    /// pressure's projection: what a checkpoint's state columns are restored into (they
+    /// overwrite whatever the projection would have set).
+    pub(crate) fn unprojected(case: &Case, file: &str) -> Result<Simulation, CaseError> {
         case.validate(file)?;
         let (fluid, mut walls) = setup::build(case, file)?;
         let phases = PhaseConsts::of_case(case);
@@ -238,9 +249,6 @@ impl Simulation {
             projection_divergence: Vec::new(),
         };
         sim.compute_derivatives();
-        if let Some(pr) = sim.case.initial.projection.clone() {
-            sim.project_initial_pressure(&pr);
-        }
         Ok(sim)
     }
 
