@@ -223,13 +223,25 @@ fn cases_table<'a>(cases: impl Iterator<Item = &'a CaseResult>) -> String {
     h
 }
 
+/// "1 thread per case", "2 threads per case", or the range where cases differ.
+fn threads_per_case(s: &Summary) -> String {
+    let ts = s.cases.iter().map(|c| c.threads).filter(|&t| t > 0);
+    let (lo, hi) = ts.fold((usize::MAX, 0), |(a, b), t| (a.min(t), b.max(t)));
+    match (lo, hi) {
+        (usize::MAX, _) => "threads not recorded".into(),
+        (1, 1) => "1 thread per case".into(),
+        (a, b) if a == b => format!("{a} threads per case"),
+        (a, b) => format!("{a}-{b} threads per case"),
+    }
+}
+
 fn html(s: &Summary, claims: &[crate::claims::ClaimRow]) -> String {
     let mut h = String::new();
     let machine = format!(
-        "{} threads, {} {}",
-        s.cases.first().map_or(0, |c| c.threads),
+        "{} {}, {}",
         std::env::consts::OS,
-        std::env::consts::ARCH
+        std::env::consts::ARCH,
+        threads_per_case(s)
     );
     h.push_str(&page_head("Validation report"));
     let _ = writeln!(
