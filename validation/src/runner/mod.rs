@@ -48,16 +48,10 @@ pub struct Job<'a> {
     pub member: u64,
 }
 
-/// The commit of the working tree, or "unknown".
+/// The commit the binary was built from (`-dirty` when tracked files differed from it), or
+/// "unknown" when it was built outside a git repository (`validation/build.rs`).
 pub fn git_commit() -> String {
-    std::process::Command::new("git")
-        .args(["rev-parse", "--short=12", "HEAD"])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .and_then(|o| String::from_utf8(o.stdout).ok())
-        .map(|s| s.trim().to_string())
-        .unwrap_or_else(|| "unknown".to_string())
+    env!("VALIDATION_GIT_COMMIT").to_string()
 }
 
 /// A result for a case that could not start.
