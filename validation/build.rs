@@ -1,7 +1,8 @@
 //! Records the commit the binary is built from as `VALIDATION_GIT_COMMIT`, with `-dirty`
-//! when tracked files differ from it, so every result names the code that ran wherever the
-//! binary is started (not the commit of whatever directory it runs in). Without git, or
-//! outside a repository (an unpacked source archive), it is `unknown`.
+//! when a tracked source of the binary (`SOURCES`) differs from it, so every result names
+//! the code that ran wherever the binary is started (not the commit of whatever directory it
+//! runs in). Without git, or outside a repository (an unpacked source archive), it is
+//! `unknown`.
 
 use std::process::Command;
 
@@ -18,18 +19,34 @@ fn git(args: &[&str]) -> Option<String> {
         .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
+/// What the binary is built from or embeds, relative to this package: a change to any of
+/// them reruns this script, and `-dirty` means one of them differs from the commit.
+const SOURCES: [&str; 8] = [
+    "build.rs",
+    "Cargo.toml",
+    "src",
+    "cases",
+    "../solver",
+    "../reference-data",
+    "../Cargo.toml",
+    "../Cargo.lock",
+];
+
 fn main() {
     let commit = git(&["rev-parse", "--short=12", "HEAD"]);
-    let dirty = commit.is_some()
-        && git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
+    let status: Vec<&str> = ["status", "--porcelain", "--untracked-files=no", "--"]
+        .into_iter()
+        .chain(SOURCES)
+        .collect();
+    let dirty = commit.is_some() && git(&status).is_some_and(|s| !s.is_empty());
     let name = match commit {
         Some(c) if dirty => format!("{c}-dirty"),
         Some(c) => c,
         None => "unknown".into(),
     };
     println!("cargo:rustc-env=VALIDATION_GIT_COMMIT={name}");
-    // Again when the commit moves (HEAD, its branch's ref) or a source the binary is built
-    // from or embeds changes (which can make the tree dirty or clean).
+    // Again when the commit moves (HEAD, its branch's ref) or a source changes (which can
+    // make it dirty or clean).
     if let Some(dir) = git(&["rev-parse", "--absolute-git-dir"]) {
         let head = git(&["symbolic-ref", "-q", "HEAD"]);
         // A path that does not exist would rerun the script at every build.
@@ -43,16 +60,7 @@ fn main() {
             }
         }
     }
-    for path in [
-        "build.rs",
-        "Cargo.toml",
-        "src",
-        "cases",
-        "../solver",
-        "../reference-data",
-        "../Cargo.toml",
-        "../Cargo.lock",
-    ] {
+    for path in SOURCES {
         println!("cargo:rerun-if-changed={path}");
     }
 }

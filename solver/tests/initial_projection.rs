@@ -3,6 +3,8 @@
 //! of the divergence of the first accelerations of a bubble started from the liquid's
 //! column; under a free surface it builds a still pool's column from a uniform pressure.
 
+mod common;
+
 use solver::case::Case;
 use solver::scheme::Simulation;
 
@@ -178,14 +180,5 @@ fn a_checkpoint_of_a_projected_run_resumes_bitwise_without_projecting_again() {
     for _ in 0..3 {
         back.step().unwrap();
     }
-    let bits = |s: &Simulation| -> Vec<u64> {
-        s.fluid
-            .pos
-            .iter()
-            .chain(&s.fluid.vel)
-            .flat_map(|v| [v.x.to_bits(), v.y.to_bits()])
-            .chain(s.fluid.rho.iter().map(|r| r.to_bits()))
-            .collect()
-    };
-    assert_eq!(bits(&sim), bits(&back));
+    assert_eq!(common::state_bits(&sim), common::state_bits(&back));
 }

@@ -4,6 +4,8 @@
 //! momentum is conserved in a periodic box; results do not depend on the thread count; a
 //! particle that leaves through one side comes back through the other.
 
+mod common;
+
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use solver::case::Case;
@@ -374,13 +376,5 @@ fn resumes_bitwise(numerics: &str, between_rebuilds: bool) {
     for _ in 0..5 {
         back.step().unwrap();
     }
-    let bits = |s: &Simulation| -> Vec<u64> {
-        s.fluid
-            .pos
-            .iter()
-            .chain(&s.fluid.vel)
-            .flat_map(|v| [v.x.to_bits(), v.y.to_bits()])
-            .collect()
-    };
-    assert_eq!(bits(&sim), bits(&back));
+    assert_eq!(common::state_bits(&sim), common::state_bits(&back));
 }

@@ -191,39 +191,25 @@ fn every_quick_case_is_identical_across_thread_counts_reruns_and_shards() {
         let d = shards.clone();
         std::thread::spawn(move || sharded_quick_run(&d))
     };
-    let started: Vec<(String, PathBuf, std::process::Child)> = [("4", "2", "t4-jobs2")]
-        .iter()
-        .map(|(t, j, n)| {
-            let d = tmp(n);
-            let child = bin()
-                .args([
-                    "--threads",
-                    t,
-                    "all",
-                    "--profile",
-                    "quick",
-                    "--quiet",
-                    "--jobs",
-                    j,
-                    "--out",
-                ])
-                .arg(&d)
-                .spawn()
-                .unwrap();
-            (format!("{t} threads, {j} jobs"), d, child)
-        })
-        .collect();
-    let mut runs: Vec<(String, PathBuf)> = started
-        .into_iter()
-        .map(|(what, d, mut child)| {
-            let st = child.wait().unwrap();
-            assert!(matches!(st.code(), Some(0..=2)), "{what}: {st}");
-            (what, d)
-        })
-        .collect();
+    let whole = tmp("t4-jobs2");
+    let st = bin()
+        .args([
+            "--threads",
+            "4",
+            "all",
+            "--profile",
+            "quick",
+            "--quiet",
+            "--jobs",
+            "2",
+            "--out",
+        ])
+        .arg(&whole)
+        .status()
+        .unwrap();
+    assert!(matches!(st.code(), Some(0..=2)), "4 threads, 2 jobs: {st}");
     sharding.join().expect("the sharded run");
-    assert_same_summaries(&shards, &runs[0].1);
-    runs.push(("2 threads, 2 jobs, two shards".into(), shards));
+    assert_same_summaries(&shards, &whole);
     let names: Vec<&str> = validation::cases::registry()
         .iter()
         .map(|r| r.name)
@@ -231,17 +217,14 @@ fn every_quick_case_is_identical_across_thread_counts_reruns_and_shards() {
     let mut compared = 0;
     for name in &names {
         for f in ["series.csv", "snapshot_final.csv", "snapshot_t0.csv"] {
-            let base = runs[0].1.join(name).join(f);
+            let base = whole.join(name).join(f);
             if !base.is_file() {
                 continue;
             }
-            let reference = read(&base);
-            for (t, d) in &runs[1..] {
-                assert!(
-                    read(&d.join(name).join(f)) == reference,
-                    "{name}/{f} differs with {t}"
-                );
-            }
+            assert!(
+                read(&shards.join(name).join(f)) == read(&base),
+                "{name}/{f} differs between two threads per case and one in two shards"
+            );
             compared += 1;
         }
     }
@@ -249,7 +232,8 @@ fn every_quick_case_is_identical_across_thread_counts_reruns_and_shards() {
         compared >= 2 * names.len(),
         "only {compared} files compared"
     );
-    for (_, d) in runs {
-        let _ = std::fs::remove_dir_all(d);
-    }
+    let _ = (
+        std::fs::remove_dir_all(&whole),
+        std::fs::remove_dir_all(&shards),
+    );
 }
