@@ -1,15 +1,70 @@
 //! The quick profile end to end: `validation all --profile quick` writes a result for every
-//! registered case and a summary, in the results contract; the summaries are snapshotted.
+//! registered case and a summary, in the results contract; the summaries are snapshotted;
+//! and the same cases run with another thread count, in two merged shards, give bitwise the
+//! same series and snapshots.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn run_quick(out: &Path) -> std::process::Output {
+fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_validation"))
-        .args(["all", "--profile", "quick", "--quiet", "--out"])
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("validation-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn read(p: &Path) -> Vec<u8> {
+    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// `validation --threads 4 all --profile quick --jobs 2`: two cases side by side, two
+/// threads of its own each.
+fn run_quick(out: &Path) -> std::process::Output {
+    bin()
+        .args([
+            "--threads",
+            "4",
+            "all",
+            "--profile",
+            "quick",
+            "--quiet",
+            "--jobs",
+            "2",
+            "--out",
+        ])
         .arg(out)
         .output()
         .expect("the validation binary runs")
+}
+
+/// `--threads 2 all --profile quick --jobs 2 --shard I/2` (one thread per case) for both
+/// halves into `out`, then `report --out out` (which merges them).
+fn sharded_quick_run(out: &Path) {
+    for shard in ["1/2", "2/2"] {
+        let st = bin()
+            .args([
+                "--threads",
+                "2",
+                "all",
+                "--profile",
+                "quick",
+                "--quiet",
+                "--jobs",
+                "2",
+                "--shard",
+                shard,
+                "--out",
+            ])
+            .arg(out)
+            .status()
+            .unwrap();
+        assert!(matches!(st.code(), Some(0..=2)), "shard {shard}: {st}");
+    }
+    let st = bin().args(["report", "--out"]).arg(out).status().unwrap();
+    assert!(st.success(), "report of the shards: {st}");
 }
 
 fn round(v: f64, sig: i32) -> f64 {
@@ -20,10 +75,18 @@ fn round(v: f64, sig: i32) -> f64 {
     (v * m).round() / m
 }
 
+/// The whole quick profile, twice at the same time (results must not depend on the
+/// machine's load either): with two threads per case, checked against the results contract
+/// and snapshotted, and with one thread per case in two shards merged by `report`, which
+/// must give the same summary and bitwise the same series and snapshots, case by case.
 #[test]
 fn quick_profile_writes_every_result_and_the_summary() {
-    let out = std::env::temp_dir().join(format!("validation-quick-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
+    let shards = tmp("quick-shards");
+    let sharding = {
+        let d = shards.clone();
+        std::thread::spawn(move || sharded_quick_run(&d))
+    };
+    let out = tmp("quick");
     let o = run_quick(&out);
     let stderr = String::from_utf8_lossy(&o.stderr);
     // Exit code 0 (all pass), 1 (a check failed) or 2 (a case diverged or errored): all are
@@ -121,7 +184,70 @@ fn quick_profile_writes_every_result_and_the_summary() {
     comparing_a_run_with_itself_flips_nothing(&out);
     insta::assert_snapshot!(snap);
     insta::assert_snapshot!("claims", claims_summary(&out));
-    let _ = std::fs::remove_dir_all(&out);
+    sharding.join().expect("the sharded run");
+    assert_same_summaries(&shards, &out);
+    assert_same_files(&shards, &out);
+    let _ = (
+        std::fs::remove_dir_all(&out),
+        std::fs::remove_dir_all(&shards),
+    );
+}
+
+/// The summary of two merged shards equals an unsharded run's, case by case.
+fn assert_same_summaries(sharded: &Path, whole: &Path) {
+    let load = |d: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap()
+    };
+    let (sa, sb) = (load(sharded), load(whole));
+    let (ca, cb) = (
+        sa["cases"].as_array().unwrap(),
+        sb["cases"].as_array().unwrap(),
+    );
+    assert_eq!(ca.len(), cb.len());
+    for (x, y) in ca.iter().zip(cb) {
+        for key in [
+            "case",
+            "status",
+            "particles",
+            "steps",
+            "sim_time",
+            "checks",
+            "divergence",
+            "dx",
+        ] {
+            assert_eq!(
+                x[key], y[key],
+                "{}: `{key}` differs in the shards",
+                x["case"]
+            );
+        }
+    }
+}
+
+/// Every case's series and first and final snapshots are byte for byte the same in both runs.
+fn assert_same_files(sharded: &Path, whole: &Path) {
+    let names: Vec<&str> = validation::cases::registry()
+        .iter()
+        .map(|r| r.name)
+        .collect();
+    let mut compared = 0;
+    for name in &names {
+        for f in ["series.csv", "snapshot_final.csv", "snapshot_t0.csv"] {
+            let base = whole.join(name).join(f);
+            if !base.is_file() {
+                continue;
+            }
+            assert!(
+                read(&sharded.join(name).join(f)) == read(&base),
+                "{name}/{f} differs between two threads per case and one in two shards"
+            );
+            compared += 1;
+        }
+    }
+    assert!(
+        compared >= 2 * names.len(),
+        "only {compared} files compared"
+    );
 }
 
 /// The claims page's table (`claims.json`), rounded: each claim's verdict, each measure's
@@ -214,12 +340,7 @@ fn every_link_resolves(out: &Path) {
 }
 
 fn comparing_a_run_with_itself_flips_nothing(out: &Path) {
-    let o = Command::new(env!("CARGO_BIN_EXE_validation"))
-        .arg("compare")
-        .arg(out)
-        .arg(out)
-        .output()
-        .unwrap();
+    let o = bin().arg("compare").arg(out).arg(out).output().unwrap();
     assert!(o.status.success());
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.trim_end().ends_with("0 checks flipped"), "{text}");
@@ -228,8 +349,8 @@ fn comparing_a_run_with_itself_flips_nothing(out: &Path) {
 
 #[test]
 fn an_unknown_case_is_an_error_result_naming_the_registered_ones() {
-    let out = std::env::temp_dir().join(format!("validation-unknown-{}", std::process::id()));
-    let o = Command::new(env!("CARGO_BIN_EXE_validation"))
+    let out = tmp("unknown");
+    let o = bin()
         .args(["run", "no-such-case", "--quiet", "--out"])
         .arg(&out)
         .output()
@@ -256,10 +377,7 @@ fn bad_arguments_are_refused_with_a_message() {
             "invalid value 'huge'",
         ),
     ] {
-        let o = Command::new(env!("CARGO_BIN_EXE_validation"))
-            .args(&args)
-            .output()
-            .unwrap();
+        let o = bin().args(&args).output().unwrap();
         assert!(!o.status.success(), "{args:?} accepted");
         let stderr = String::from_utf8_lossy(&o.stderr);
         assert!(stderr.contains(expect), "{args:?}: {stderr}");
@@ -269,7 +387,7 @@ fn bad_arguments_are_refused_with_a_message() {
 #[test]
 fn a_bad_set_value_is_an_error_result_naming_the_key() {
     let out = std::env::temp_dir().join(format!("validation-badset-{}", std::process::id()));
-    let o = Command::new(env!("CARGO_BIN_EXE_validation"))
+    let o = bin()
         .args([
             "run",
             "dam-break-dry",
@@ -300,7 +418,7 @@ fn a_closed_output_pipe_ends_the_program_quietly() {
     ] {
         let (reader, writer) = std::io::pipe().unwrap();
         drop(reader);
-        let o = Command::new(env!("CARGO_BIN_EXE_validation"))
+        let o = bin()
             .args(&args)
             .stdout(writer)
             .stderr(std::process::Stdio::piped())

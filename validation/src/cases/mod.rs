@@ -422,6 +422,24 @@ pub fn derived() -> Vec<Derived> {
             derive: rising::sweep_b,
         },
         Derived {
+            name: "rising-bubble-sweep-fine",
+            summary: "the case-A sweep at half the particle spacing (the level the claims judge)",
+            inputs: rising::RATIOS_A
+                .iter()
+                .map(|&r| leak(rising::fine_name(rising::name_a(r, false))))
+                .collect(),
+            derive: rising::sweep_a,
+        },
+        Derived {
+            name: "bubble-pair-sweep-fine",
+            summary: "the case-B sweep at half the particle spacing (the level the claims judge)",
+            inputs: rising::RATIOS_B
+                .iter()
+                .map(|&r| leak(rising::fine_name(rising::name_b(r, false))))
+                .collect(),
+            derive: rising::sweep_b,
+        },
+        Derived {
             name: "rising-bubble-sweep-coarse",
             summary: "the case-A sweep at twice the particle spacing",
             inputs: rising::RATIOS_A

@@ -305,6 +305,7 @@ mod tests {
             assert!(
                 group_of(d.name) == 3
                     || d.name.ends_with("-sweep")
+                    || d.name.ends_with("-sweep-fine")
                     || d.name.ends_with("-sweep-coarse"),
                 "{}",
                 d.name

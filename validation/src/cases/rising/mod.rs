@@ -44,6 +44,8 @@ pub const RATIOS_B: [f64; 4] = [0.11, 0.22, 0.33, 0.44];
 const TOP_GAP: f64 = 0.25;
 /// The bubble's diameter in both cases, m (paper Table 3).
 const DIAMETER: f64 = 1.0;
+/// The override that turns the explicit buoyancy of Eq. 6 on.
+const BUOYANCY_KEY: &str = "physics.explicit_buoyancy";
 /// Checks of case A that do not need the bubble to be one body.
 const LIQUID_OR_RUN_CHECKS: [&str; 3] = ["reached_top", "A3:fluid_density_change", "mach_number"];
 
@@ -99,9 +101,9 @@ fn weakly_compressible(c0: f64) -> Vec<(String, String)> {
 }
 
 /// The rising-bubble cases: every ratio without explicit buoyancy, and ratio 0.11 with it;
-/// each also at twice the particle spacing (`-coarse`); ratio 0.11 (cases A and B proper)
-/// also at half the spacing (`-fine`, the level whose verdicts the claims take) and weakly
-/// compressible (`-wc`).
+/// each also at twice the particle spacing (`-coarse`); every ratio without explicit
+/// buoyancy also at half the spacing (`-fine`, the level whose verdicts the claims and the
+/// sweeps take); ratio 0.11 (cases A and B proper) also weakly compressible (`-wc`).
 pub fn register() -> Vec<Registered> {
     let mut out = Vec::new();
     for r in paper_runs() {
@@ -115,13 +117,17 @@ pub fn register() -> Vec<Registered> {
             n if n == b => Some(WC_SOUND_SPEED.1),
             _ => None,
         };
-        // Cases A and B proper (ratio 0.11, no explicit buoyancy): the runs the claims rest on.
+        // Every ratio without explicit buoyancy: the runs the claims and the sweeps rest on.
         let proper = r.name == a || r.name == b;
-        let fine = proper.then(|| {
+        let fine = (!r.variant.iter().any(|(k, _)| k == BUOYANCY_KEY)).then(|| {
             let mut fine = r.clone();
             fine.name = leak(fine_name(r.name));
             fine.summary = leak(format!("{}; half the particle spacing", r.summary));
-            fine.profile = profile_fine;
+            fine.profile = if proper {
+                profile_fine
+            } else {
+                profile_fine_sweep
+            };
             fine
         });
         let wc = c0.map(|c0| {
@@ -147,7 +153,7 @@ pub fn coarse_name(name: &str) -> String {
     format!("{name}-coarse")
 }
 
-/// The name of a run's level at half the particle spacing (registered for cases A and B).
+/// The name of a run's (or a sweep's) level at half the particle spacing.
 pub fn fine_name(name: &str) -> String {
     format!("{name}-fine")
 }
@@ -186,7 +192,7 @@ fn paper_runs() -> Vec<Registered> {
                 }
                 let mut variant = vec![set("phases[1].rho0", r)];
                 if buoyancy {
-                    variant.push(set("physics.explicit_buoyancy", "{ liquid = \"liquid\" }"));
+                    variant.push(set(BUOYANCY_KEY, "{ liquid = \"liquid\" }"));
                 }
                 out.push(Registered {
                     name: name(r, buoyancy),
@@ -231,6 +237,16 @@ fn profile_fine(p: Profile) -> Vec<(String, String)> {
     let mut v = profile_at(p, 0.5);
     if p == Profile::Quick {
         v.push(set("time.end", 0.3));
+    }
+    v
+}
+
+/// [`profile_fine`] for the fine levels of the other ratios, which only the sweeps and the
+/// claims at ratios 0.44 and 0.55 read: in the quick profile for 0.1 s.
+fn profile_fine_sweep(p: Profile) -> Vec<(String, String)> {
+    let mut v = profile_at(p, 0.5);
+    if p == Profile::Quick {
+        v.push(set("time.end", 0.1));
     }
     v
 }
