@@ -20,44 +20,30 @@ fn read(p: &Path) -> Vec<u8> {
     std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
-/// `validation --threads 4 all --profile quick --jobs 2`: two cases side by side, two
-/// threads of its own each.
+/// `validation --threads T all --profile quick --quiet --jobs 2`: two cases side by side,
+/// T/2 threads each.
+fn quick_all(threads: &str) -> Command {
+    let mut c = bin();
+    c.args(["--threads", threads, "all", "--profile", "quick", "--quiet"])
+        .args(["--jobs", "2"]);
+    c
+}
+
+/// The whole quick profile with two threads per case.
 fn run_quick(out: &Path) -> std::process::Output {
-    bin()
-        .args([
-            "--threads",
-            "4",
-            "all",
-            "--profile",
-            "quick",
-            "--quiet",
-            "--jobs",
-            "2",
-            "--out",
-        ])
+    quick_all("4")
+        .arg("--out")
         .arg(out)
         .output()
         .expect("the validation binary runs")
 }
 
-/// `--threads 2 all --profile quick --jobs 2 --shard I/2` (one thread per case) for both
-/// halves into `out`, then `report --out out` (which merges them).
+/// The quick profile with one thread per case, as `--shard 1/2` and `--shard 2/2` into `out`,
+/// then `report --out out` (which merges them).
 fn sharded_quick_run(out: &Path) {
     for shard in ["1/2", "2/2"] {
-        let st = bin()
-            .args([
-                "--threads",
-                "2",
-                "all",
-                "--profile",
-                "quick",
-                "--quiet",
-                "--jobs",
-                "2",
-                "--shard",
-                shard,
-                "--out",
-            ])
+        let st = quick_all("2")
+            .args(["--shard", shard, "--out"])
             .arg(out)
             .status()
             .unwrap();
