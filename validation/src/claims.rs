@@ -293,8 +293,9 @@ fn verb(verdict: &str) -> &'static str {
     }
 }
 
-/// Where a reading was taken: "at Δx = 0.1 m" (a sweep's runs share theirs), or for a result
-/// derived from runs of several spacings "over the runs" (`coarse`: "over the coarser runs").
+/// Where a reading was taken: "at Δx = 0.1 m" (a derived result whose runs share one spacing
+/// carries it, [`crate::convergence::combined`]), or for a result derived from runs of several
+/// spacings "over the runs" (`coarse`: "over the coarser runs").
 fn at(dx: f64, coarse: bool) -> String {
     match (dx > 0.0, coarse) {
         (true, _) => format!("at Δx = {} m", short(dx)),

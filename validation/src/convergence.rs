@@ -57,8 +57,8 @@ fn marked_broken(out: &mut CaseResult, inputs: &[CaseResult]) -> bool {
 }
 
 /// A result that stands for several runs: their particles (largest), steps and wall time
-/// (summed), throughput (time-weighted), the first one's profile, kernel and commit; no
-/// checks yet.
+/// (summed), throughput (time-weighted), the first one's profile, kernel and commit, the
+/// spacing they share (0 when they differ); no checks yet.
 pub fn combined(name: &str, inputs: &[CaseResult]) -> CaseResult {
     let first = &inputs[0];
     CaseResult {
@@ -83,7 +83,12 @@ pub fn combined(name: &str, inputs: &[CaseResult]) -> CaseResult {
         threads: first.threads,
         git_commit: first.git_commit.clone(),
         kernel: first.kernel.clone(),
-        dx: 0.0,
+        // The spacing its runs share (a sweep over a parameter), else 0 (runs at several).
+        dx: if inputs.iter().all(|r| r.dx == first.dx) {
+            first.dx
+        } else {
+            0.0
+        },
         dt_governing: BTreeMap::new(),
         dt_range: [0.0, 0.0],
         checks: Vec::new(),

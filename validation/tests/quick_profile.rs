@@ -3,22 +3,11 @@
 //! and the same cases run with another thread count, in two merged shards, give bitwise the
 //! same series and snapshots.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::{bin, read, tmp};
+use std::path::Path;
 use std::process::Command;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_validation"))
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("validation-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn read(p: &Path) -> Vec<u8> {
-    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
 
 /// `validation --threads T all --profile quick --quiet --jobs 2`: two cases side by side,
 /// T/2 threads each.
@@ -372,7 +361,7 @@ fn bad_arguments_are_refused_with_a_message() {
 
 #[test]
 fn a_bad_set_value_is_an_error_result_naming_the_key() {
-    let out = std::env::temp_dir().join(format!("validation-badset-{}", std::process::id()));
+    let out = tmp("badset");
     let o = bin()
         .args([
             "run",

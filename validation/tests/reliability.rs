@@ -1,18 +1,11 @@
 //! Reliability: kill and resume, refused checkpoints (thread-count reproducibility of every
 //! quick case is in `quick_profile.rs`, which runs the whole profile anyway).
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use common::{bin, read, tmp};
+use std::path::Path;
 use std::process::Command;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_validation"))
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("validation-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
 
 const CASE: &str = "dam-break-dry-wendland-c2";
 
@@ -24,10 +17,6 @@ fn quick_run(out: &Path, extra: &[&str]) -> Command {
         .arg("--out")
         .arg(out);
     c
-}
-
-fn read(p: &Path) -> Vec<u8> {
-    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
 /// SIGKILL at a random moment, resume, and the final state and every probe are bitwise

@@ -403,63 +403,56 @@ pub fn derived() -> Vec<Derived> {
                 .collect(),
             derive: crate::convergence::derive,
         },
-        Derived {
-            name: "rising-bubble-sweep",
-            summary: "case A over ρ_g/ρ_f = 0.11-0.55: the trends the paper claims (A1, A3, A4)",
-            inputs: rising::RATIOS_A
-                .iter()
-                .map(|&r| rising::name_a(r, false))
-                .collect(),
-            derive: rising::sweep_a,
-        },
-        Derived {
-            name: "bubble-pair-sweep",
-            summary: "case B over ρ_g/ρ_f = 0.11-0.44: the trends the paper claims (B2)",
-            inputs: rising::RATIOS_B
-                .iter()
-                .map(|&r| rising::name_b(r, false))
-                .collect(),
-            derive: rising::sweep_b,
-        },
-        Derived {
-            name: "rising-bubble-sweep-fine",
-            summary: "the case-A sweep at half the particle spacing (the level the claims judge)",
-            inputs: rising::RATIOS_A
-                .iter()
-                .map(|&r| leak(rising::fine_name(rising::name_a(r, false))))
-                .collect(),
-            derive: rising::sweep_a,
-        },
-        Derived {
-            name: "bubble-pair-sweep-fine",
-            summary: "the case-B sweep at half the particle spacing (the level the claims judge)",
-            inputs: rising::RATIOS_B
-                .iter()
-                .map(|&r| leak(rising::fine_name(rising::name_b(r, false))))
-                .collect(),
-            derive: rising::sweep_b,
-        },
-        Derived {
-            name: "rising-bubble-sweep-coarse",
-            summary: "the case-A sweep at twice the particle spacing",
-            inputs: rising::RATIOS_A
-                .iter()
-                .map(|&r| leak(rising::coarse_name(rising::name_a(r, false))))
-                .collect(),
-            derive: rising::sweep_a,
-        },
-        Derived {
-            name: "bubble-pair-sweep-coarse",
-            summary: "the case-B sweep at twice the particle spacing",
-            inputs: rising::RATIOS_B
-                .iter()
-                .map(|&r| leak(rising::coarse_name(rising::name_b(r, false))))
-                .collect(),
-            derive: rising::sweep_b,
-        },
     ];
+    d.extend(rising_sweeps());
     d.extend(surface::radius_studies());
     d.extend(verification::studies());
+    d
+}
+
+/// The sweeps of cases A and B over the density ratio at each level (the paper's spacing,
+/// then half and twice it), named and fed like the runs' levels
+/// ([`rising::fine_name`], [`rising::coarse_name`]).
+fn rising_sweeps() -> Vec<Derived> {
+    type Level = (fn(&str) -> String, &'static str, &'static str);
+    let levels: [Level; 3] = [
+        (
+            str::to_string,
+            "case A over ρ_g/ρ_f = 0.11-0.55: the trends the paper claims (A1, A3, A4)",
+            "case B over ρ_g/ρ_f = 0.11-0.44: the trends the paper claims (B2)",
+        ),
+        (
+            rising::fine_name,
+            "the case-A sweep at half the particle spacing (the level the claims judge)",
+            "the case-B sweep at half the particle spacing (the level the claims judge)",
+        ),
+        (
+            rising::coarse_name,
+            "the case-A sweep at twice the particle spacing",
+            "the case-B sweep at twice the particle spacing",
+        ),
+    ];
+    let mut d = Vec::new();
+    for (level, summary_a, summary_b) in levels {
+        d.push(Derived {
+            name: leak(level("rising-bubble-sweep")),
+            summary: summary_a,
+            inputs: rising::RATIOS_A
+                .iter()
+                .map(|&r| leak(level(rising::name_a(r, false))))
+                .collect(),
+            derive: rising::sweep_a,
+        });
+        d.push(Derived {
+            name: leak(level("bubble-pair-sweep")),
+            summary: summary_b,
+            inputs: rising::RATIOS_B
+                .iter()
+                .map(|&r| leak(level(rising::name_b(r, false))))
+                .collect(),
+            derive: rising::sweep_b,
+        });
+    }
     d
 }
 

@@ -303,10 +303,7 @@ mod tests {
         assert_eq!(group_of("hysing-tc1-convergence"), 3);
         for d in crate::cases::derived() {
             assert!(
-                group_of(d.name) == 3
-                    || d.name.ends_with("-sweep")
-                    || d.name.ends_with("-sweep-fine")
-                    || d.name.ends_with("-sweep-coarse"),
+                group_of(d.name) == 3 || d.name.contains("-sweep"),
                 "{}",
                 d.name
             );

@@ -44,8 +44,6 @@ pub const RATIOS_B: [f64; 4] = [0.11, 0.22, 0.33, 0.44];
 const TOP_GAP: f64 = 0.25;
 /// The bubble's diameter in both cases, m (paper Table 3).
 const DIAMETER: f64 = 1.0;
-/// The override that turns the explicit buoyancy of Eq. 6 on.
-const BUOYANCY_KEY: &str = "physics.explicit_buoyancy";
 /// Checks of case A that do not need the bubble to be one body.
 const LIQUID_OR_RUN_CHECKS: [&str; 3] = ["reached_top", "A3:fluid_density_change", "mach_number"];
 
@@ -106,7 +104,7 @@ fn weakly_compressible(c0: f64) -> Vec<(String, String)> {
 /// sweeps take); ratio 0.11 (cases A and B proper) also weakly compressible (`-wc`).
 pub fn register() -> Vec<Registered> {
     let mut out = Vec::new();
-    for r in paper_runs() {
+    for (r, buoyancy) in paper_runs() {
         let mut coarse = r.clone();
         coarse.name = leak(coarse_name(r.name));
         coarse.summary = leak(format!("{}; twice the particle spacing", r.summary));
@@ -119,7 +117,7 @@ pub fn register() -> Vec<Registered> {
         };
         // Every ratio without explicit buoyancy: the runs the claims and the sweeps rest on.
         let proper = r.name == a || r.name == b;
-        let fine = (!r.variant.iter().any(|(k, _)| k == BUOYANCY_KEY)).then(|| {
+        let fine = (!buoyancy).then(|| {
             let mut fine = r.clone();
             fine.name = leak(fine_name(r.name));
             fine.summary = leak(format!("{}; half the particle spacing", r.summary));
@@ -163,12 +161,16 @@ pub fn fine_name(name: &str) -> String {
 pub fn paper_run_names() -> Vec<&'static str> {
     paper_runs()
         .iter()
-        .flat_map(|r| [r.name, leak(coarse_name(r.name)), leak(fine_name(r.name))])
+        .flat_map(|(r, buoyancy)| {
+            let fine = (!buoyancy).then(|| leak(fine_name(r.name)));
+            [r.name, leak(coarse_name(r.name))].into_iter().chain(fine)
+        })
         .collect()
 }
 
-/// The paper-parameter runs of both cases at the profile's spacing.
-fn paper_runs() -> Vec<Registered> {
+/// The paper-parameter runs of both cases at the profile's spacing, each with whether it has
+/// the explicit buoyancy of Eq. 6.
+fn paper_runs() -> Vec<(Registered, bool)> {
     let a = (
         "paper Sec. 4.1 case A: one bubble rising",
         "validation/cases/rising-bubble.toml",
@@ -192,9 +194,9 @@ fn paper_runs() -> Vec<Registered> {
                 }
                 let mut variant = vec![set("phases[1].rho0", r)];
                 if buoyancy {
-                    variant.push(set(BUOYANCY_KEY, "{ liquid = \"liquid\" }"));
+                    variant.push(set("physics.explicit_buoyancy", "{ liquid = \"liquid\" }"));
                 }
-                out.push(Registered {
+                let run = Registered {
                     name: name(r, buoyancy),
                     summary: leak(format!(
                         "{what}, ρ_g/ρ_f = {r}{}",
@@ -209,7 +211,8 @@ fn paper_runs() -> Vec<Registered> {
                     variant,
                     profile,
                     observer: |c| Box::new(Rising::new(c)),
-                });
+                };
+                out.push((run, buoyancy));
             }
         }
     }
@@ -234,19 +237,20 @@ fn profile_coarse(p: Profile) -> Vec<(String, String)> {
 /// particles across the 1-m bubble), 0.0125 m in the paper profile; in the quick profile
 /// Δx = 0.1 m for 0.3 s (the runs and the claims' three levels, little of the physics).
 fn profile_fine(p: Profile) -> Vec<(String, String)> {
-    let mut v = profile_at(p, 0.5);
-    if p == Profile::Quick {
-        v.push(set("time.end", 0.3));
-    }
-    v
+    profile_half(p, 0.3)
 }
 
 /// [`profile_fine`] for the fine levels of the other ratios, which only the sweeps and the
 /// claims at ratios 0.44 and 0.55 read: in the quick profile for 0.1 s.
 fn profile_fine_sweep(p: Profile) -> Vec<(String, String)> {
+    profile_half(p, 0.1)
+}
+
+/// [`profile`] at half the spacing, the quick profile's run ending at `quick_end`, s.
+fn profile_half(p: Profile, quick_end: f64) -> Vec<(String, String)> {
     let mut v = profile_at(p, 0.5);
     if p == Profile::Quick {
-        v.push(set("time.end", 0.1));
+        v.push(set("time.end", quick_end));
     }
     v
 }

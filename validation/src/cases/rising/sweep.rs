@@ -106,10 +106,6 @@ pub fn sweep_b(name: &str, inputs: &[CaseResult]) -> CaseResult {
 /// end, else the checks `checks(ratios)` builds, with the runs' extras for the report.
 fn sweep(name: &str, inputs: &[CaseResult], checks: impl Fn(&[f64]) -> Vec<Check>) -> CaseResult {
     let mut out = crate::convergence::combined(name, inputs);
-    // The spacing its runs share, so that the claims page can tell the sweeps' levels apart.
-    if inputs.iter().all(|r| r.dx == inputs[0].dx) {
-        out.dx = inputs[0].dx;
-    }
     if let Some(bad) = inputs
         .iter()
         .find(|r| r.status == Status::Diverged || r.status == Status::Error)
