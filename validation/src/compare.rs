@@ -58,86 +58,8 @@ pub fn compare(
         esc(&new_dir.display().to_string())
     );
     for r in &rows {
-        let (b, n) = (r.base, r.new);
-        let status = |x: Option<&CaseResult>| x.map_or("absent", |c| status_name(c.status));
-        let ratio = match (b, n) {
-            (Some(b), Some(n)) if b.particle_steps_per_second > 0.0 => {
-                n.particle_steps_per_second / b.particle_steps_per_second
-            }
-            _ => f64::NAN,
-        };
-        let _ = writeln!(
-            text,
-            "{}: {} -> {}, throughput x{:.3} ({} -> {} particle-steps/s)",
-            r.case,
-            status(b),
-            status(n),
-            ratio,
-            b.map_or("-".into(), |c| format!(
-                "{:.3e}",
-                c.particle_steps_per_second
-            )),
-            n.map_or("-".into(), |c| format!(
-                "{:.3e}",
-                c.particle_steps_per_second
-            )),
-        );
-        let _ = writeln!(
-            html,
-            "<tr><td><b>{}</b></td><td>status, throughput ×{:.3}</td><td class=\"{2}\">{2}</td><td class=\"{3}\">{3}</td><td></td><td></td></tr>",
-            esc(r.case),
-            ratio,
-            status(b),
-            status(n)
-        );
-        let mut ids: Vec<&str> = b
-            .into_iter()
-            .flat_map(|c| c.checks.iter().map(|k| k.id.as_str()))
-            .collect();
-        for k in n.into_iter().flat_map(|c| c.checks.iter()) {
-            if !ids.contains(&k.id.as_str()) {
-                ids.push(&k.id);
-            }
-        }
-        for id in ids {
-            let kb = b.and_then(|c| c.checks.iter().find(|k| k.id == id));
-            let kn = n.and_then(|c| c.checks.iter().find(|k| k.id == id));
-            let pf = |k: Option<&crate::results::Check>| k.map_or("absent", |k| k.verdict());
-            let flip = kb.map(|k| k.verdict()) != kn.map(|k| k.verdict());
-            if flip {
-                flipped += 1;
-            }
-            let change = match (kb, kn) {
-                (Some(x), Some(y)) => num(y.value - x.value),
-                _ => "–".into(),
-            };
-            let _ = writeln!(
-                text,
-                "  {}{}: {} -> {} ({}){}",
-                if flip { "FLIPPED " } else { "" },
-                id,
-                kb.map_or("-".into(), |k| num(k.value)),
-                kn.map_or("-".into(), |k| num(k.value)),
-                change,
-                if flip {
-                    format!(" {} -> {}", pf(kb), pf(kn))
-                } else {
-                    String::new()
-                }
-            );
-            let _ = writeln!(
-                html,
-                "<tr><td></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}{} → <span class=\"{}\">{}</span></td></tr>",
-                esc(id),
-                kb.map_or("–".into(), |k| num(k.value)),
-                kn.map_or("–".into(), |k| num(k.value)),
-                change,
-                if flip { "<b>flipped</b>: " } else { "" },
-                pf(kb),
-                pf(kn),
-                pf(kn)
-            );
-        }
+        case_row(r, &mut text, &mut html);
+        flipped += check_rows(r, &mut text, &mut html);
     }
     html.push_str("</table></div>\n");
     let (claims_text, claims_html) = claims(&base, &new);
@@ -147,6 +69,97 @@ pub fn compare(
     html.push_str("</body></html>\n");
     write_atomic(out_html, html.as_bytes())?;
     Ok((text, flipped))
+}
+
+/// A case's row: its status in both sets and the throughput's ratio.
+fn case_row(r: &Row, text: &mut String, html: &mut String) {
+    let (b, n) = (r.base, r.new);
+    let status = |x: Option<&CaseResult>| x.map_or("absent", |c| status_name(c.status));
+    let ratio = match (b, n) {
+        (Some(b), Some(n)) if b.particle_steps_per_second > 0.0 => {
+            n.particle_steps_per_second / b.particle_steps_per_second
+        }
+        _ => f64::NAN,
+    };
+    let _ = writeln!(
+        text,
+        "{}: {} -> {}, throughput x{:.3} ({} -> {} particle-steps/s)",
+        r.case,
+        status(b),
+        status(n),
+        ratio,
+        b.map_or("-".into(), |c| format!(
+            "{:.3e}",
+            c.particle_steps_per_second
+        )),
+        n.map_or("-".into(), |c| format!(
+            "{:.3e}",
+            c.particle_steps_per_second
+        )),
+    );
+    let _ = writeln!(
+        html,
+        "<tr><td><b>{}</b></td><td>status, throughput ×{:.3}</td><td class=\"{2}\">{2}</td><td class=\"{3}\">{3}</td><td></td><td></td></tr>",
+        esc(r.case),
+        ratio,
+        status(b),
+        status(n)
+    );
+}
+
+/// A case's checks, one row each, in BASE's order then NEW's own; how many changed verdict.
+fn check_rows(r: &Row, text: &mut String, html: &mut String) -> usize {
+    let (b, n) = (r.base, r.new);
+    let mut flipped = 0usize;
+    let mut ids: Vec<&str> = b
+        .into_iter()
+        .flat_map(|c| c.checks.iter().map(|k| k.id.as_str()))
+        .collect();
+    for k in n.into_iter().flat_map(|c| c.checks.iter()) {
+        if !ids.contains(&k.id.as_str()) {
+            ids.push(&k.id);
+        }
+    }
+    for id in ids {
+        let kb = b.and_then(|c| c.checks.iter().find(|k| k.id == id));
+        let kn = n.and_then(|c| c.checks.iter().find(|k| k.id == id));
+        let pf = |k: Option<&crate::results::Check>| k.map_or("absent", |k| k.verdict());
+        let flip = kb.map(|k| k.verdict()) != kn.map(|k| k.verdict());
+        if flip {
+            flipped += 1;
+        }
+        let change = match (kb, kn) {
+            (Some(x), Some(y)) => num(y.value - x.value),
+            _ => "–".into(),
+        };
+        let _ = writeln!(
+            text,
+            "  {}{}: {} -> {} ({}){}",
+            if flip { "FLIPPED " } else { "" },
+            id,
+            kb.map_or("-".into(), |k| num(k.value)),
+            kn.map_or("-".into(), |k| num(k.value)),
+            change,
+            if flip {
+                format!(" {} -> {}", pf(kb), pf(kn))
+            } else {
+                String::new()
+            }
+        );
+        let _ = writeln!(
+            html,
+            "<tr><td></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}{} → <span class=\"{}\">{}</span></td></tr>",
+            esc(id),
+            kb.map_or("–".into(), |k| num(k.value)),
+            kn.map_or("–".into(), |k| num(k.value)),
+            change,
+            if flip { "<b>flipped</b>: " } else { "" },
+            pf(kb),
+            pf(kn),
+            pf(kn)
+        );
+    }
+    flipped
 }
 
 /// The paper's claims judged from both result sets: each claim's verdict in BASE and NEW and

@@ -422,13 +422,25 @@ impl Simulation {
     fn evaluate(&mut self, restored: bool) {
         // The state is about to change: extremes of the last health check no longer hold.
         self.next_extremes = None;
-        let mut clock = Instant::now();
-        let mut lap = |slot: &mut f64| {
-            let now = Instant::now();
-            *slot += (now - clock).as_secs_f64();
-            clock = now;
-        };
-        let mut st = self.stage;
+        let mut clock = Stopwatch::start();
+        self.sort_for_lists(restored);
+        clock.lap(&mut self.stage.sort);
+        let s = &self.settings;
+        pressure::compute(
+            &self.phases,
+            s.pressure_form,
+            s.pressure_split,
+            s.gravity,
+            &mut self.fluid,
+            &mut self.derived,
+        );
+        clock.lap(&mut self.stage.eos_and_walls);
+        crate::with_kernel!(self.settings.kernel, K => self.evaluate_with::<K>(&mut clock));
+    }
+
+    /// The smoothing length, and the cell sort where the lists are built afresh (with the
+    /// reused lists' anchors and candidates).
+    fn sort_for_lists(&mut self, restored: bool) {
         let s = &self.settings;
         search::update_smoothing_length(s, &mut self.fluid);
         // Reused lists restored with their anchors keep the stored order.
@@ -448,136 +460,154 @@ impl Simulation {
         if s.neighbour_skin > 0.0 && (rebuild || keep) {
             list_reuse::build_candidates(s, &mut self.neighbours.reuse, &self.walls);
         }
-        lap(&mut st.sort);
-        pressure::compute(
-            &self.phases,
-            s.pressure_form,
-            s.pressure_split,
-            s.gravity,
-            &mut self.fluid,
-            &mut self.derived,
+    }
+
+    /// The stages after the EOS, with the kernel `K`, each timed into its slot.
+    fn evaluate_with<K: crate::kernel::Kernel>(&mut self, clock: &mut Stopwatch) {
+        let s = &self.settings;
+        search::fluid_lists::<K>(
+            s,
+            &self.fluid,
+            &self.derived.volume,
+            &mut self.neighbours,
+            &mut self.strain_sums,
         );
-        lap(&mut st.eos_and_walls);
-        crate::with_kernel!(s.kernel, K => {
-            search::fluid_lists::<K>(
-                s,
+        search::wall_lists(s, &self.fluid, &self.walls, &mut self.neighbours);
+        clock.lap(&mut self.stage.neighbours);
+        self.walls_and_correction::<K>();
+        clock.lap(&mut self.stage.eos_and_walls);
+        let s = &self.settings;
+        surface_stage::<K>(
+            self.case.physics.surface_tension.as_ref(),
+            s,
+            &self.fluid,
+            &self.derived,
+            &self.neighbours,
+            &self.walls,
+            &mut self.surface,
+            &mut self.surface_scratch,
+        );
+        clock.lap(&mut self.stage.surface_tension);
+        if s.with_strain_rate() {
+            strain_rate::compute::<K>(
+                &self.phases,
+                &self.strain_sums,
+                &self.derived.kernel_correction,
+                &self.neighbours.fluid_wall,
+                &self.walls,
+                &mut self.fluid,
+                &mut self.derived.stress,
+            );
+        }
+        clock.lap(&mut self.stage.strain_rate);
+        self.rates::<K>();
+        clock.lap(&mut self.stage.forces);
+        self.regularisation::<K>();
+        clock.lap(&mut self.stage.shifting);
+    }
+
+    /// The walls' extrapolated state (with their hydrostatic split) and the kernel gradient
+    /// correction.
+    fn walls_and_correction<K: crate::kernel::Kernel>(&mut self) {
+        let s = &self.settings;
+        adami2012::extrapolate::<K>(
+            &self.fluid,
+            &self.neighbours.wall_fluid,
+            &self.phases,
+            s.gravity,
+            s.clamp_negative_pressure,
+            &mut self.walls,
+        );
+        pressure::split_walls(s.pressure_split, s.gravity, &mut self.walls);
+        match s.kernel_correction {
+            GradientCorrection::Constant(l) => {
+                // One value for every particle: written once, whatever their order.
+                let out = &mut self.derived.kernel_correction;
+                if out.len() != self.fluid.len() {
+                    out.clear();
+                    out.resize(self.fluid.len(), l);
+                }
+            }
+            GradientCorrection::PerParticle => kernel_correction::compute::<K>(
+                s.full_lattice_divergence,
                 &self.fluid,
                 &self.derived.volume,
-                &mut self.neighbours,
-                &mut self.strain_sums,
-            );
-            search::wall_lists(s, &self.fluid, &self.walls, &mut self.neighbours);
-            lap(&mut st.neighbours);
-            adami2012::extrapolate::<K>(
-                &self.fluid,
-                &self.neighbours.wall_fluid,
-                &self.phases,
-                s.gravity,
-                s.clamp_negative_pressure,
-                &mut self.walls,
-            );
-            pressure::split_walls(s.pressure_split, s.gravity, &mut self.walls);
-            lap(&mut st.eos_and_walls);
-            match s.kernel_correction {
-                GradientCorrection::Constant(l) => {
-                    // One value for every particle: written once, whatever their order.
-                    let out = &mut self.derived.kernel_correction;
-                    if out.len() != self.fluid.len() {
-                        out.clear();
-                        out.resize(self.fluid.len(), l);
-                    }
-                }
-                GradientCorrection::PerParticle => kernel_correction::compute::<K>(
-                    s.full_lattice_divergence,
-                    &self.fluid,
-                    &self.derived.volume,
-                    &self.neighbours.fluid,
-                    &self.neighbours.fluid_wall,
-                    &self.walls,
-                    &mut self.derived.kernel_correction,
-                ),
-                GradientCorrection::None => {}
-            }
-            lap(&mut st.eos_and_walls);
-            surface_stage::<K>(
-                self.case.physics.surface_tension.as_ref(),
-                s,
-                &self.fluid,
-                &self.derived,
-                &self.neighbours,
+                &self.neighbours.fluid,
+                &self.neighbours.fluid_wall,
                 &self.walls,
-                &mut self.surface,
-                &mut self.surface_scratch,
+                &mut self.derived.kernel_correction,
+            ),
+            GradientCorrection::None => {}
+        }
+    }
+
+    /// The rates a and dρ/dt: the density gradient where the diffusion or the density
+    /// convection reads it, the force pass and the viscous transpose term.
+    fn rates<K: crate::kernel::Kernel>(&mut self) {
+        let s = &self.settings;
+        let convection = s
+            .transport_velocity
+            .as_ref()
+            .is_some_and(|t| t.0.density_correction);
+        if s.renormalised_diffusion || convection {
+            density_gradient::compute(
+                &self.fluid,
+                &self.derived.volume,
+                &self.neighbours.fluid,
+                &mut self.derived.density_gradient,
             );
-            lap(&mut st.surface_tension);
-            if s.with_strain_rate() {
-                strain_rate::compute::<K>(
-                    &self.phases,
-                    &self.strain_sums,
-                    &self.derived.kernel_correction,
-                    &self.neighbours.fluid_wall,
-                    &self.walls,
-                    &mut self.fluid,
-                    &mut self.derived.stress,
-                );
-            }
-            lap(&mut st.strain_rate);
-            let convection = s
-                .transport_velocity
+        }
+        let inputs = forces::Inputs {
+            phases: &self.phases,
+            derived: &self.derived,
+            fluid_lists: &self.neighbours.fluid,
+            fluid_wall: &self.neighbours.fluid_wall,
+            walls: &self.walls,
+            surface_accel: self
+                .case
+                .physics
+                .surface_tension
                 .as_ref()
-                .is_some_and(|t| t.0.density_correction);
-            if s.renormalised_diffusion || convection {
-                density_gradient::compute(
+                .map(|_| &self.surface.accel[..]),
+        };
+        forces::compute::<K>(s, &inputs, &mut self.pair_sums, &mut self.fluid);
+        if s.viscosity_transpose {
+            viscous_transpose::compute(
+                &self.phases,
+                &self.neighbours.fluid,
+                &self.derived.volume,
+                &mut self.fluid,
+            );
+        }
+    }
+
+    /// The transport velocity and particle shifting, where the case asks for them.
+    fn regularisation<K: crate::kernel::Kernel>(&mut self) {
+        let s = &self.settings;
+        transport_stage::<K>(
+            s,
+            self.evaluation_dt,
+            &mut self.fluid,
+            &mut self.derived,
+            &self.neighbours,
+            &self.walls,
+            &mut self.transport_scratch,
+        );
+        if let Some(p) = &s.shifting {
+            shifting::compute::<K>(
+                p,
+                &neighbourhood(
+                    s,
                     &self.fluid,
                     &self.derived.volume,
-                    &self.neighbours.fluid,
-                    &mut self.derived.density_gradient,
-                );
-            }
-            let inputs = forces::Inputs {
-                phases: &self.phases,
-                derived: &self.derived,
-                fluid_lists: &self.neighbours.fluid,
-                fluid_wall: &self.neighbours.fluid_wall,
-                walls: &self.walls,
-                surface_accel: self
-                    .case
-                    .physics
-                    .surface_tension
-                    .as_ref()
-                    .map(|_| &self.surface.accel[..]),
-            };
-            forces::compute::<K>(s, &inputs, &mut self.pair_sums, &mut self.fluid);
-            if s.viscosity_transpose {
-                viscous_transpose::compute(
-                    &self.phases,
-                    &self.neighbours.fluid,
-                    &self.derived.volume,
-                    &mut self.fluid,
-                );
-            }
-            lap(&mut st.forces);
-            transport_stage::<K>(
-                s,
-                self.evaluation_dt,
-                &mut self.fluid,
-                &mut self.derived,
-                &self.neighbours,
-                &self.walls,
-                &mut self.transport_scratch,
+                    &self.neighbours,
+                    &self.walls,
+                ),
+                s.dx,
+                &mut self.shifting_scratch,
+                &mut self.derived.shift_velocity,
             );
-            if let Some(p) = &s.shifting {
-                shifting::compute::<K>(
-                    p,
-                    &neighbourhood(s, &self.fluid, &self.derived.volume, &self.neighbours, &self.walls),
-                    s.dx,
-                    &mut self.shifting_scratch,
-                    &mut self.derived.shift_velocity,
-                );
-            }
-            lap(&mut st.shifting);
-        });
-        self.stage = st;
+        }
     }
 
     /// How many times the neighbour lists were searched afresh while reused between
@@ -733,5 +763,21 @@ fn surface_stage<K: crate::kernel::Kernel>(
         Some(SurfaceTension::Adami2010(p)) => {
             surface::adami2010::compute::<K>(p, fluid, &nb.fluid, state)
         }
+    }
+}
+
+/// Wall-clock laps of the stages of one evaluation.
+struct Stopwatch(Instant);
+
+impl Stopwatch {
+    fn start() -> Stopwatch {
+        Stopwatch(Instant::now())
+    }
+
+    /// Adds the time since the last lap (or the start) to `slot`.
+    fn lap(&mut self, slot: &mut f64) {
+        let now = Instant::now();
+        *slot += (now - self.0).as_secs_f64();
+        self.0 = now;
     }
 }
