@@ -247,6 +247,18 @@ pub(crate) fn body_shape(sim: &Simulation, phase: u8) -> BodyShape {
     }
 }
 
+/// The share of the particles of `phase` that started in `block` in their largest connected
+/// cluster ([`crate::metrics::cluster`]): one bubble's integrity while others share its phase.
+pub(crate) fn block_integrity(sim: &Simulation, phase: u8, block: u16) -> f64 {
+    let f = &sim.fluid;
+    let member: Vec<bool> = (0..f.len())
+        .map(|i| f.phase[i] == phase && f.block[i] == block)
+        .collect();
+    let lists = sim.fluid_neighbours();
+    let pairs = (0..f.len()).flat_map(|i| lists.get(i).iter().map(move |&j| (i, j as usize)));
+    crate::metrics::cluster::largest_cluster_share(f.len(), &member, pairs)
+}
+
 /// Marks the checks in `checks` that `on_body` selects unresolved when the body's integrity
 /// (`integrity` at the times `t`; NaN where it does not count) fell below
 /// [`crate::metrics::cluster::INTEGRITY_THRESHOLD`] at some sample: what they measure was no

@@ -19,7 +19,8 @@ mod sweep;
 pub use sweep::{sweep_a, sweep_b};
 
 use super::{
-    body, body_shape, leak, set, unresolved_if_broken, Observer, Profile, Registered, Series,
+    block_integrity, body, body_shape, leak, set, unresolved_if_broken, Observer, Profile,
+    Registered, Series,
 };
 use crate::results::{CaseResult, Check, CheckSpec, Expect, Status};
 use solver::case::Case;
@@ -36,6 +37,33 @@ pub const RATIOS_A: [f64; 5] = [0.11, 0.22, 0.33, 0.44, 0.55];
 /// Density ratios of case B (Section 4.2: 0.11-0.44).
 pub const RATIOS_B: [f64; 4] = [0.11, 0.22, 0.33, 0.44];
 
+/// The integrity each sample of `s` judges the bubbles by (NaN where it does not count): in
+/// case A (`pair` false) the gas's share in its largest cluster; in case B each bubble's own
+/// share ('lb_integrity', 'ub_integrity', the smaller of the two) until the bubbles merge,
+/// the gas's share from then on; only while the gas's top is more than two diameters below
+/// the lid at height `lid`.
+fn judged_integrity(s: &Series, lid: f64, pair: bool) -> Vec<f64> {
+    let col = |n: &str| s.column(n).unwrap_or_default();
+    let at = |c: &[f64], k: usize| c.get(k).copied().unwrap_or(f64::NAN);
+    let (top, gas) = (col("gas_top"), col("integrity"));
+    let (merged, lb, ub) = (col("merged"), col("lb_integrity"), col("ub_integrity"));
+    (0..gas.len())
+        .map(|k| {
+            let whole = !pair || at(&merged, k) > 0.5;
+            let share = if whole {
+                gas[k]
+            } else {
+                at(&lb, k).min(at(&ub, k))
+            };
+            if at(&top, k) < lid - 2.0 * DIAMETER {
+                share
+            } else {
+                f64::NAN
+            }
+        })
+        .collect()
+}
+
 /// The run stops when the highest gas particle is this close to the lid, m (the bubble has
 /// 'risen close to the top', paper Sec. 4.1.1). Runs that went on spread gas along the lid at
 /// Mach ~0.5 and pushed liquid through the top corners (bubble-pair at Δx = 0.1 m, t = 8.56 s;
@@ -44,8 +72,13 @@ pub const RATIOS_B: [f64; 4] = [0.11, 0.22, 0.33, 0.44];
 const TOP_GAP: f64 = 0.25;
 /// The bubble's diameter in both cases, m (paper Table 3).
 const DIAMETER: f64 = 1.0;
-/// Checks of case A that do not need the bubble to be one body.
-const LIQUID_OR_RUN_CHECKS: [&str; 3] = ["reached_top", "A3:fluid_density_change", "mach_number"];
+/// Checks of either case that do not need the bubbles to be one body each.
+const LIQUID_OR_RUN_CHECKS: [&str; 4] = [
+    "reached_top",
+    "A3:fluid_density_change",
+    "B2:liquid_h_constant",
+    "mach_number",
+];
 
 /// The largest flow speed a weakly compressible run may reach, as a share of the liquid's
 /// reference sound speed (c0 ≥ 10 × the largest flow speed: Monaghan 1994).
@@ -88,6 +121,11 @@ pub const WC_SOUND_SPEED: (f64, f64) = (50.0, 60.0);
 /// paper-parameter run (the time step follows the gas's sound speed).
 const WC_RATIO: f64 = 0.11;
 
+/// Monaghan's α of the weakly compressible variants: the value they were measured with
+/// (subsonic flow; at c0 = 50-60 m/s it gives about the artificial viscosity α c h/8 that
+/// the paper-parameter runs get from α = 1 at their sound speeds of 2.6-21 m/s).
+const WC_ARTIFICIAL_VISCOSITY: f64 = 0.1;
+
 /// The overrides that make a case's weakly compressible variant with liquid sound speed
 /// `c0` ([`WC_SOUND_SPEED`]), for the liquid of both case files (ρ_f = 1 kg/m³, γ = 7; the
 /// registry test `a_coarse_level_has_twice_the_spacing_and_the_variant_its_sound_speed`
@@ -95,7 +133,11 @@ const WC_RATIO: f64 = 0.11;
 fn weakly_compressible(c0: f64) -> Vec<(String, String)> {
     let gamma = 7.0;
     let p_r = 1.0 * c0 * c0 / gamma;
-    vec![set("phases[0].eos.p_r", p_r), set("phases[1].eos.p_r", p_r)]
+    vec![
+        set("phases[0].eos.p_r", p_r),
+        set("phases[1].eos.p_r", p_r),
+        set("numerics.artificial_viscosity", WC_ARTIFICIAL_VISCOSITY),
+    ]
 }
 
 /// The rising-bubble cases: every ratio without explicit buoyancy, and ratio 0.11 with it;
@@ -383,7 +425,7 @@ impl Observer for Rising {
             .map(String::from),
         );
         if self.pair.is_some() {
-            c.extend(["pair_gap", "merged"].map(String::from));
+            c.extend(["pair_gap", "merged", "lb_integrity", "ub_integrity"].map(String::from));
         }
         c
     }
@@ -462,7 +504,12 @@ impl Observer for Rising {
             if gap < MERGE_GAP && self.merged_at.is_none() {
                 self.merged_at = Some(sim.time);
             }
-            row.extend([gap, if self.merged_at.is_some() { 1.0 } else { 0.0 }]);
+            row.extend([
+                gap,
+                if self.merged_at.is_some() { 1.0 } else { 0.0 },
+                block_integrity(sim, self.gas, lb),
+                block_integrity(sim, self.gas, ub),
+            ]);
         }
         row
     }
@@ -489,26 +536,13 @@ impl Observer for Rising {
         let m = summarise(s, self.lid, self.pair.is_some(), self.merged_at);
         let mut checks = claims::checks(&m, self.lid, self.ratio, self.pair.is_some());
         checks.push(self.mach_check(s));
-        if self.pair.is_none() {
-            // The claims on the bubble need one bubble: judged only while it stayed one
-            // body until it was within two diameters of the lid.
-            let col = |n: &str| s.column(n).unwrap_or_default();
-            let (t, top, integrity) = (col("t"), col("gas_top"), col("integrity"));
-            let below: Vec<f64> = integrity
-                .iter()
-                .zip(&top)
-                .map(|(&k, &y)| {
-                    if y < self.lid - 2.0 * DIAMETER {
-                        k
-                    } else {
-                        f64::NAN
-                    }
-                })
-                .collect();
-            unresolved_if_broken(&mut checks, &t, &below, "bubble", |c| {
-                !LIQUID_OR_RUN_CHECKS.contains(&c.id.as_str())
-            });
-        }
+        // The claims on the bubbles need each bubble to be one body until it was within two
+        // diameters of the lid.
+        let col = |n: &str| s.column(n).unwrap_or_default();
+        let (t, body) = (col("t"), judged_integrity(s, self.lid, self.pair.is_some()));
+        unresolved_if_broken(&mut checks, &t, &body, "bubble", |c| {
+            !LIQUID_OR_RUN_CHECKS.contains(&c.id.as_str())
+        });
         checks
     }
 
@@ -582,3 +616,89 @@ impl Rising {
 
 /// Two gas particles of different bubbles closer than this (in Δx) have merged.
 const MERGE_GAP: f64 = 1.5;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn series(columns: &[&str], rows: &[&[f64]]) -> Series {
+        Series {
+            columns: columns.iter().map(|c| c.to_string()).collect(),
+            rows: rows.iter().map(|r| r.to_vec()).collect(),
+        }
+    }
+
+    #[test]
+    fn case_a_is_judged_by_the_gas_share_while_the_top_is_two_diameters_below_the_lid() {
+        let s = series(
+            &["t", "gas_top", "integrity"],
+            &[&[0.0, 1.5, 1.0], &[1.0, 5.9, 0.97], &[2.0, 6.1, 0.5]],
+        );
+        let k = judged_integrity(&s, 8.0, false);
+        assert_eq!(&k[..2], &[1.0, 0.97]);
+        assert!(k[2].is_nan(), "within two diameters of the lid: not judged");
+    }
+
+    #[test]
+    fn case_b_is_judged_by_each_bubble_until_the_merge_then_by_the_gas() {
+        let cols = [
+            "t",
+            "gas_top",
+            "integrity",
+            "merged",
+            "lb_integrity",
+            "ub_integrity",
+        ];
+        let s = series(
+            &cols,
+            &[
+                // Two whole bubbles: half the gas each, each one body.
+                &[0.0, 3.0, 0.5, 0.0, 1.0, 1.0],
+                // 'ub' sheds a fifth of its particles before the merge.
+                &[1.0, 4.0, 0.5, 0.0, 1.0, 0.8],
+                // Merged: the gas's share counts.
+                &[2.0, 5.0, 0.96, 1.0, 0.6, 0.4],
+            ],
+        );
+        assert_eq!(judged_integrity(&s, 10.0, true), vec![1.0, 0.8, 0.96]);
+        let mut checks = vec![
+            Check::from(CheckSpec {
+                id: "B1:lb_density_reduction".into(),
+                metric: String::new(),
+                at: None,
+                value: 0.3,
+                expect: Expect::abs(0.3, 0.1),
+                unit: "-".into(),
+                source: String::new(),
+                basis: String::new(),
+            }),
+            Check::from(CheckSpec {
+                id: "B2:liquid_h_constant".into(),
+                metric: String::new(),
+                at: None,
+                value: 0.0,
+                expect: Expect::abs(0.0, 0.01),
+                unit: "-".into(),
+                source: String::new(),
+                basis: String::new(),
+            }),
+        ];
+        let t = s.column("t").unwrap_or_default();
+        unresolved_if_broken(
+            &mut checks,
+            &t,
+            &judged_integrity(&s, 10.0, true),
+            "bubble",
+            |c| !LIQUID_OR_RUN_CHECKS.contains(&c.id.as_str()),
+        );
+        assert!(
+            checks[0].unresolved.is_some(),
+            "the bubble check is unresolved"
+        );
+        assert!(
+            checks[1].unresolved.is_none(),
+            "the liquid's check is judged"
+        );
+        assert!(checks[1].pass);
+    }
+}
