@@ -239,12 +239,19 @@ pub(crate) fn body_shape(sim: &Simulation, phase: u8) -> BodyShape {
     let f = &sim.fluid;
     let member: Vec<bool> = f.phase.iter().map(|&p| p == phase).collect();
     let vol: Vec<f64> = f.mass.iter().zip(&f.rho).map(|(m, r)| m / r).collect();
-    let lists = sim.fluid_neighbours();
-    let pairs = (0..f.len()).flat_map(|i| lists.get(i).iter().map(move |&j| (i, j as usize)));
     BodyShape {
         outline: crate::metrics::contour::outline(&f.pos, &vol, &member),
-        integrity: crate::metrics::cluster::largest_cluster_share(f.len(), &member, pairs),
+        integrity: integrity(sim, &member),
     }
+}
+
+/// The share of the particles `member` selects in their largest connected cluster, over the
+/// simulation's neighbour lists ([`crate::metrics::cluster`]).
+fn integrity(sim: &Simulation, member: &[bool]) -> f64 {
+    let n = sim.fluid.len();
+    let lists = sim.fluid_neighbours();
+    let pairs = (0..n).flat_map(|i| lists.get(i).iter().map(move |&j| (i, j as usize)));
+    crate::metrics::cluster::largest_cluster_share(n, member, pairs)
 }
 
 /// The share of the particles of `phase` that started in `block` in their largest connected
@@ -254,9 +261,7 @@ pub(crate) fn block_integrity(sim: &Simulation, phase: u8, block: u16) -> f64 {
     let member: Vec<bool> = (0..f.len())
         .map(|i| f.phase[i] == phase && f.block[i] == block)
         .collect();
-    let lists = sim.fluid_neighbours();
-    let pairs = (0..f.len()).flat_map(|i| lists.get(i).iter().map(move |&j| (i, j as usize)));
-    crate::metrics::cluster::largest_cluster_share(f.len(), &member, pairs)
+    integrity(sim, &member)
 }
 
 /// Marks the checks in `checks` that `on_body` selects unresolved when the body's integrity

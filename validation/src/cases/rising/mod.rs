@@ -37,33 +37,6 @@ pub const RATIOS_A: [f64; 5] = [0.11, 0.22, 0.33, 0.44, 0.55];
 /// Density ratios of case B (Section 4.2: 0.11-0.44).
 pub const RATIOS_B: [f64; 4] = [0.11, 0.22, 0.33, 0.44];
 
-/// The integrity each sample of `s` judges the bubbles by (NaN where it does not count): in
-/// case A (`pair` false) the gas's share in its largest cluster; in case B each bubble's own
-/// share ('lb_integrity', 'ub_integrity', the smaller of the two) until the bubbles merge,
-/// the gas's share from then on; only while the gas's top is more than two diameters below
-/// the lid at height `lid`.
-fn judged_integrity(s: &Series, lid: f64, pair: bool) -> Vec<f64> {
-    let col = |n: &str| s.column(n).unwrap_or_default();
-    let at = |c: &[f64], k: usize| c.get(k).copied().unwrap_or(f64::NAN);
-    let (top, gas) = (col("gas_top"), col("integrity"));
-    let (merged, lb, ub) = (col("merged"), col("lb_integrity"), col("ub_integrity"));
-    (0..gas.len())
-        .map(|k| {
-            let whole = !pair || at(&merged, k) > 0.5;
-            let share = if whole {
-                gas[k]
-            } else {
-                at(&lb, k).min(at(&ub, k))
-            };
-            if at(&top, k) < lid - 2.0 * DIAMETER {
-                share
-            } else {
-                f64::NAN
-            }
-        })
-        .collect()
-}
-
 /// The run stops when the highest gas particle is this close to the lid, m (the bubble has
 /// 'risen close to the top', paper Sec. 4.1.1). Runs that went on spread gas along the lid at
 /// Mach ~0.5 and pushed liquid through the top corners (bubble-pair at Δx = 0.1 m, t = 8.56 s;
@@ -536,13 +509,7 @@ impl Observer for Rising {
         let m = summarise(s, self.lid, self.pair.is_some(), self.merged_at);
         let mut checks = claims::checks(&m, self.lid, self.ratio, self.pair.is_some());
         checks.push(self.mach_check(s));
-        // The claims on the bubbles need each bubble to be one body until it was within two
-        // diameters of the lid.
-        let col = |n: &str| s.column(n).unwrap_or_default();
-        let (t, body) = (col("t"), judged_integrity(s, self.lid, self.pair.is_some()));
-        unresolved_if_broken(&mut checks, &t, &body, "bubble", |c| {
-            !LIQUID_OR_RUN_CHECKS.contains(&c.id.as_str())
-        });
+        mark_broken_bubbles(&mut checks, s, self.lid, self.pair.is_some());
         checks
     }
 
@@ -617,6 +584,43 @@ impl Rising {
 /// Two gas particles of different bubbles closer than this (in Δx) have merged.
 const MERGE_GAP: f64 = 1.5;
 
+/// Marks the claims on the bubbles (every check but [`LIQUID_OR_RUN_CHECKS`]) unresolved
+/// when a bubble they measure broke up before it was within two diameters of the lid
+/// ([`judged_integrity`]).
+fn mark_broken_bubbles(checks: &mut [Check], s: &Series, lid: f64, pair: bool) {
+    let t = s.column("t").unwrap_or_default();
+    unresolved_if_broken(checks, &t, &judged_integrity(s, lid, pair), "bubble", |c| {
+        !LIQUID_OR_RUN_CHECKS.contains(&c.id.as_str())
+    });
+}
+
+/// The integrity each sample of `s` judges the bubbles by (NaN where it does not count): in
+/// case A (`pair` false) the gas's share in its largest cluster; in case B each bubble's own
+/// share ('lb_integrity', 'ub_integrity', the smaller of the two) until the bubbles merge,
+/// the gas's share from then on; only while the gas's top is more than two diameters below
+/// the lid at height `lid`.
+fn judged_integrity(s: &Series, lid: f64, pair: bool) -> Vec<f64> {
+    let col = |n: &str| s.column(n).unwrap_or_default();
+    let at = |c: &[f64], k: usize| c.get(k).copied().unwrap_or(f64::NAN);
+    let (top, gas) = (col("gas_top"), col("integrity"));
+    let (merged, lb, ub) = (col("merged"), col("lb_integrity"), col("ub_integrity"));
+    (0..gas.len())
+        .map(|k| {
+            let whole = !pair || at(&merged, k) > 0.5;
+            let share = if whole {
+                gas[k]
+            } else {
+                at(&lb, k).min(at(&ub, k))
+            };
+            if at(&top, k) < lid - 2.0 * DIAMETER {
+                share
+            } else {
+                f64::NAN
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -683,14 +687,7 @@ mod tests {
                 basis: String::new(),
             }),
         ];
-        let t = s.column("t").unwrap_or_default();
-        unresolved_if_broken(
-            &mut checks,
-            &t,
-            &judged_integrity(&s, 10.0, true),
-            "bubble",
-            |c| !LIQUID_OR_RUN_CHECKS.contains(&c.id.as_str()),
-        );
+        mark_broken_bubbles(&mut checks, &s, 10.0, true);
         assert!(
             checks[0].unresolved.is_some(),
             "the bubble check is unresolved"
