@@ -15,7 +15,9 @@
 //! ellipse and a disk dimpled by a mode-5 wave at 30 Δx to the radius within 0.5 % of their
 //! perimeters (measured 0.02 %, 0.07 %, 0.34 %); h = 2.5 Δx smooths the lattice's staircase
 //! (at 1.3 Δx the disk's contour was 1.6 % too long) but rounds corners by about h, so a
-//! square needs some 250 Δx to a side for 0.5 %.
+//! square needs some 250 Δx to a side for 0.5 %. On the benchmark's own bubble at t = 3
+//! (Hysing et al.'s three groups' outlines filled into the lattice of R/Δx = 20,
+//! `contour_of_the_benchmark_bubble`) it reads the circularity 0.40-0.41 % high.
 
 use solver::kernel::{Kernel, WendlandC2};
 use solver::particles::V2;
@@ -309,6 +311,84 @@ mod tests {
         );
         assert!((o.perimeter / 2.0 - 1.0).abs() < 0.005);
         assert!((o.circularity / (pi.sqrt() / 2.0) - 1.0).abs() < 0.005);
+    }
+
+    /// Segments of an outline file of the benchmark (`x,y` rows, two per segment).
+    fn segments(csv: &str) -> Vec<[V2; 2]> {
+        let pts: Vec<V2> = csv
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let (x, y) = l.split_once(',').expect("x,y");
+                V2::new(x.parse().expect("x"), y.parse().expect("y"))
+            })
+            .collect();
+        pts.chunks_exact(2).map(|p| [p[0], p[1]]).collect()
+    }
+
+    /// Whether (x, y) is inside the closed outline made of `segs` (ray casting: the segments
+    /// need no order or orientation).
+    fn inside(segs: &[[V2; 2]], x: f64, y: f64) -> bool {
+        let mut odd = false;
+        for [a, b] in segs {
+            if (a.y > y) != (b.y > y) && a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y) > x {
+                odd = !odd;
+            }
+        }
+        odd
+    }
+
+    /// The benchmark's own bubble at t = 3 (Hysing et al. 2009, test case 1, each group's
+    /// finest outline), filled into the lattice of the fine level (Δx = 0.0125 m, R/Δx =
+    /// 20, cell centres of the 1 × 2 box): the contour reads its circularity within the
+    /// 0.5 % the metric is validated to above (measured against each group's own c(3):
+    /// +0.41 % for TP2D and MooNMD, +0.40 % for FreeLIFE, reading high as the contour rounds
+    /// the skirt's ends; on the medium level's lattice, Δx = 0.025 m, +0.81 / +0.35 /
+    /// +0.81 %, printed, not asserted).
+    #[test]
+    fn contour_of_the_benchmark_bubble() {
+        let groups = [
+            (
+                "TP2D",
+                include_str!("../../../reference-data/hysing-tc1/tc1_tp2d_c1g1l7_shape_t3.csv"),
+                0.920648,
+            ),
+            (
+                "FreeLIFE",
+                include_str!("../../../reference-data/hysing-tc1/tc1_freelife_c1g2l3_shape_t3.csv"),
+                0.920157,
+            ),
+            (
+                "MooNMD",
+                include_str!("../../../reference-data/hysing-tc1/tc1_moonmd_c1g3l4_shape_t3.csv"),
+                0.920707,
+            ),
+        ];
+        for (group, csv, c3) in groups {
+            let segs = segments(csv);
+            for dx in [0.025, 0.0125] {
+                let (nx, ny) = ((1.0 / dx) as usize, (2.0 / dx) as usize);
+                let (mut pos, mut member) = (Vec::new(), Vec::new());
+                for j in 0..ny {
+                    for i in 0..nx {
+                        let (x, y) = ((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
+                        pos.push(V2::new(x, y));
+                        member.push(inside(&segs, x, y));
+                    }
+                }
+                let vol = vec![dx * dx; pos.len()];
+                let o = outline(&pos, &vol, &member);
+                let err = o.circularity / c3 - 1.0;
+                println!(
+                    "{group} at dx {dx}: c = {:.5} against c(3) = {c3} ({:+.2} %)",
+                    o.circularity,
+                    100.0 * err
+                );
+                if dx == 0.0125 {
+                    assert!(err.abs() < 0.005, "{group}: {:+.3} %", 100.0 * err);
+                }
+            }
+        }
     }
 
     #[test]
