@@ -224,10 +224,23 @@ mod tests {
     /// The lattice points (spacing dx, cell centres) inside `shape` among those of a box
     /// [0, 1]², with volumes dx².
     fn lattice(dx: f64, shape: impl Fn(f64, f64) -> bool) -> (Vec<V2>, Vec<f64>, Vec<bool>) {
-        let n = (1.0 / dx).round() as usize;
+        lattice_in(dx, 1.0, 1.0, shape)
+    }
+
+    /// [`lattice`] in the box [0, width] × [0, height].
+    fn lattice_in(
+        dx: f64,
+        width: f64,
+        height: f64,
+        shape: impl Fn(f64, f64) -> bool,
+    ) -> (Vec<V2>, Vec<f64>, Vec<bool>) {
+        let (nx, ny) = (
+            (width / dx).round() as usize,
+            (height / dx).round() as usize,
+        );
         let (mut pos, mut member) = (Vec::new(), Vec::new());
-        for j in 0..n {
-            for i in 0..n {
+        for j in 0..ny {
+            for i in 0..nx {
                 let (x, y) = ((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
                 pos.push(V2::new(x, y));
                 member.push(shape(x, y));
@@ -347,36 +360,40 @@ mod tests {
     /// +0.81 %, printed, not asserted).
     #[test]
     fn contour_of_the_benchmark_bubble() {
+        // Each group's c(3): the last row of the resampled curves the Hysing checks read.
+        let curves =
+            include_str!("../../../reference-data/hysing-tc1/tc1_all_groups_resampled_dt0.01.csv");
+        let header: Vec<&str> = curves.lines().next().expect("header").split(',').collect();
+        let last: Vec<f64> = curves
+            .lines()
+            .last()
+            .expect("rows")
+            .split(',')
+            .map(|x| x.parse().expect("number"))
+            .collect();
+        assert_eq!(last[0], 3.0, "the curves end at t = 3");
+        let c_at_3 = |group: &str| {
+            let col = format!("{group}_circularity");
+            last[header.iter().position(|h| *h == col).expect("column")]
+        };
         let groups = [
             (
-                "TP2D",
+                "tp2d",
                 include_str!("../../../reference-data/hysing-tc1/tc1_tp2d_c1g1l7_shape_t3.csv"),
-                0.920648,
             ),
             (
-                "FreeLIFE",
+                "freelife",
                 include_str!("../../../reference-data/hysing-tc1/tc1_freelife_c1g2l3_shape_t3.csv"),
-                0.920157,
             ),
             (
-                "MooNMD",
+                "moonmd",
                 include_str!("../../../reference-data/hysing-tc1/tc1_moonmd_c1g3l4_shape_t3.csv"),
-                0.920707,
             ),
         ];
-        for (group, csv, c3) in groups {
-            let segs = segments(csv);
+        for (group, csv) in groups {
+            let (segs, c3) = (segments(csv), c_at_3(group));
             for dx in [0.025, 0.0125] {
-                let (nx, ny) = ((1.0 / dx) as usize, (2.0 / dx) as usize);
-                let (mut pos, mut member) = (Vec::new(), Vec::new());
-                for j in 0..ny {
-                    for i in 0..nx {
-                        let (x, y) = ((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
-                        pos.push(V2::new(x, y));
-                        member.push(inside(&segs, x, y));
-                    }
-                }
-                let vol = vec![dx * dx; pos.len()];
+                let (pos, vol, member) = lattice_in(dx, 1.0, 2.0, |x, y| inside(&segs, x, y));
                 let o = outline(&pos, &vol, &member);
                 let err = o.circularity / c3 - 1.0;
                 println!(
