@@ -15,6 +15,7 @@
 use super::{
     body, body_shape, leak, set, unresolved_if_broken, Observer, Profile, Registered, Series,
 };
+use crate::metrics::plateau::span_within;
 use crate::metrics::window::period_mean;
 use crate::metrics::{interp, rms_against};
 use crate::results::{CaseResult, Check, CheckSpec, Expect, Status};
@@ -312,6 +313,29 @@ impl Observer for Hysing {
                 f64::NAN
             },
         ];
+        let (rt, rc, _, rv) = &self.reference;
+        let rc_late: Vec<f64> = rt
+            .iter()
+            .zip(rc)
+            .map(|(t, c)| if *t < 0.1 { f64::NAN } else { *c })
+            .collect();
+        let t_c_min = flatness(
+            "time of the minimum circularity",
+            ("circularity", "its minimum", "c_min", reference("c_min").1),
+            (&t, &circ_late, kc),
+            (rt, &rc_late, argext(&rc_late, true)),
+        );
+        let t_v_max = flatness(
+            "time of the maximum rise velocity",
+            (
+                "rise velocity",
+                "its maximum",
+                "v_max",
+                reference("v_max1").1,
+            ),
+            (&t, &vc, kv),
+            (rt, rv, argext(rv, false)),
+        );
         let mut checks: Vec<Check> = QUANTITIES
             .iter()
             .zip(values)
@@ -320,12 +344,12 @@ impl Observer for Hysing {
                 Check::from(CheckSpec {
                     id: id.to_string(),
                     metric: match *id {
-                        "c_min" => "minimum circularity (after t = 0.1 s)",
-                        "t_c_min" => "time of the minimum circularity",
-                        "v_max" => "maximum rise velocity (volume-weighted mean v_y of the bubble)",
-                        "t_v_max" => "time of the maximum rise velocity",
-                        _ => "bubble centroid height at t = 3",
-                    }.into(),
+                        "c_min" => "minimum circularity (after t = 0.1 s)".into(),
+                        "t_c_min" => t_c_min.clone(),
+                        "v_max" => "maximum rise velocity (volume-weighted mean v_y of the bubble)".into(),
+                        "t_v_max" => t_v_max.clone(),
+                        _ => "bubble centroid height at t = 3".into(),
+                    },
                     at: None,
                     value: v,
                     expect: Expect::abs(r, spread),
@@ -338,6 +362,30 @@ impl Observer for Hysing {
         checks.extend(self.curve_checks(&t, &circ, &vc));
         unresolved_if_broken(&mut checks, &t, &col("integrity"), "bubble", |_| true);
         checks
+    }
+}
+
+/// The metric of a time check, `base` followed by how flat the extremum is: the span of
+/// times over which the run's curve (`run`: times, values, index of the extremum) and the
+/// benchmark's mean curve (`bench`) stay within the value check's tolerance of their
+/// extremum ([`span_within`]). `what` is (the curve, its extremum, the value check, its
+/// tolerance).
+fn flatness(
+    base: &str,
+    what: (&str, &str, &str, f64),
+    run: (&[f64], &[f64], usize),
+    bench: (&[f64], &[f64], usize),
+) -> String {
+    let (curve, extremum, check, tol) = what;
+    match (
+        span_within(run.0, run.1, run.2, tol),
+        span_within(bench.0, bench.1, bench.2, tol),
+    ) {
+        (Some((lo, hi)), Some((blo, bhi))) => format!(
+            "{base}; the run's {curve} stays within {check}'s tolerance ({tol:.2e}) of {extremum} \
+             from {lo:.2} to {hi:.2} s, the benchmark's mean curve from {blo:.2} to {bhi:.2} s"
+        ),
+        _ => base.into(),
     }
 }
 
@@ -395,6 +443,35 @@ mod tests {
         assert_eq!(t.len(), 301);
         assert!((c[0] - 1.0).abs() < 1e-12 && (yc[0] - 0.5).abs() < 1e-12 && vc[0] == 0.0);
         assert_eq!(group_curves("_vc").len(), 3);
+    }
+
+    /// The benchmark's mean v_c stays within v_max's tolerance (2.2e-4 m/s) of its maximum
+    /// from 0.89 to 0.96 s; a run whose curve is the benchmark's shifted by 0.05 s reads the
+    /// same span shifted.
+    #[test]
+    fn a_time_check_names_how_flat_both_extremes_are() {
+        let (t, _, _, v) = curves();
+        let kv = (0..v.len()).max_by(|&a, &b| v[a].total_cmp(&v[b])).unwrap();
+        let tol = reference("v_max1").1;
+        let (lo, hi) = span_within(&t, &v, kv, tol).unwrap();
+        assert!(
+            (lo - 0.89).abs() < 1e-9 && (hi - 0.96).abs() < 1e-9,
+            "{lo} {hi}"
+        );
+        let shifted: Vec<f64> = t.iter().map(|t| t + 0.05).collect();
+        let text = flatness(
+            "time of the maximum rise velocity",
+            ("rise velocity", "its maximum", "v_max", tol),
+            (&shifted, &v, kv),
+            (&t, &v, kv),
+        );
+        let expect = format!(
+            "from {:.2} to {:.2} s, the benchmark's mean curve from {lo:.2} to {hi:.2} s",
+            lo + 0.05,
+            hi + 0.05
+        );
+        assert!(text.ends_with(&expect), "{text}");
+        assert!(text.starts_with("time of the maximum rise velocity; the run's rise velocity"));
     }
 
     #[test]

@@ -3,6 +3,7 @@
 
 pub mod cluster;
 pub mod contour;
+pub mod plateau;
 pub mod statistics;
 pub mod window;
 
