@@ -321,7 +321,13 @@ impl Observer for Hysing {
             .collect();
         let t_c_min = flatness(
             "time of the minimum circularity",
-            ("circularity", "its minimum", "c_min", reference("c_min").1),
+            (
+                "circularity",
+                "its minimum",
+                "c_min",
+                reference("c_min").1,
+                "",
+            ),
             (&t, &circ_late, kc),
             (rt, &rc_late, argext(&rc_late, true)),
         );
@@ -332,6 +338,7 @@ impl Observer for Hysing {
                 "its maximum",
                 "v_max",
                 reference("v_max1").1,
+                " m/s",
             ),
             (&t, &vc, kv),
             (rt, rv, argext(rv, false)),
@@ -369,20 +376,20 @@ impl Observer for Hysing {
 /// times over which the run's curve (`run`: times, values, index of the extremum) and the
 /// benchmark's mean curve (`bench`) stay within the value check's tolerance of their
 /// extremum ([`span_within`]). `what` is (the curve, its extremum, the value check, its
-/// tolerance).
+/// tolerance, the tolerance's unit with a leading space, or empty).
 fn flatness(
     base: &str,
-    what: (&str, &str, &str, f64),
+    what: (&str, &str, &str, f64, &str),
     run: (&[f64], &[f64], usize),
     bench: (&[f64], &[f64], usize),
 ) -> String {
-    let (curve, extremum, check, tol) = what;
+    let (curve, extremum, check, tol, unit) = what;
     match (
         span_within(run.0, run.1, run.2, tol),
         span_within(bench.0, bench.1, bench.2, tol),
     ) {
         (Some((lo, hi)), Some((blo, bhi))) => format!(
-            "{base}; the run's {curve} stays within {check}'s tolerance ({tol:.2e}) of {extremum} \
+            "{base}; the run's {curve} stays within {check}'s tolerance ({tol:.2e}{unit}) of {extremum} \
              from {lo:.2} to {hi:.2} s, the benchmark's mean curve from {blo:.2} to {bhi:.2} s"
         ),
         _ => base.into(),
@@ -461,7 +468,7 @@ mod tests {
         let shifted: Vec<f64> = t.iter().map(|t| t + 0.05).collect();
         let text = flatness(
             "time of the maximum rise velocity",
-            ("rise velocity", "its maximum", "v_max", tol),
+            ("rise velocity", "its maximum", "v_max", tol, " m/s"),
             (&shifted, &v, kv),
             (&t, &v, kv),
         );
@@ -472,6 +479,7 @@ mod tests {
         );
         assert!(text.ends_with(&expect), "{text}");
         assert!(text.starts_with("time of the maximum rise velocity; the run's rise velocity"));
+        assert!(text.contains(&format!("({tol:.2e} m/s)")), "{text}");
     }
 
     #[test]
