@@ -79,9 +79,9 @@ fn curves() -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
     (t, mean("_circularity"), mean("_yc"), mean("_vc"))
 }
 
-/// The reference file's columns whose header `pick` accepts, in file order (NaN where a
-/// value does not parse).
-fn columns(pick: impl Fn(&str) -> bool) -> Vec<Vec<f64>> {
+/// The resampled curves' columns (`reference-data/hysing-tc1/`) whose header `pick` accepts,
+/// in file order (NaN where a value does not parse).
+pub(crate) fn columns(pick: impl Fn(&str) -> bool) -> Vec<Vec<f64>> {
     let mut rdr = csv::Reader::from_reader(CURVES.as_bytes());
     let head = rdr.headers().expect("curves header").clone();
     let ks: Vec<usize> = (0..head.len()).filter(|&k| pick(&head[k])).collect();
@@ -294,12 +294,7 @@ impl Observer for Hysing {
             }
             best
         };
-        // Circularity before t = 0.1 s is that of the lattice-cut circle, not a flow value.
-        let circ_late: Vec<f64> = t
-            .iter()
-            .zip(&circ)
-            .map(|(t, c)| if *t < 0.1 { f64::NAN } else { *c })
-            .collect();
+        let circ_late = after_start(&t, &circ);
         let kc = argext(&circ_late, true);
         let kv = argext(&vc, false);
         let values = [
@@ -314,32 +309,16 @@ impl Observer for Hysing {
             },
         ];
         let (rt, rc, _, rv) = &self.reference;
-        let rc_late: Vec<f64> = rt
-            .iter()
-            .zip(rc)
-            .map(|(t, c)| if *t < 0.1 { f64::NAN } else { *c })
-            .collect();
+        let rc_late = after_start(rt, rc);
         let t_c_min = flatness(
             "time of the minimum circularity",
-            (
-                "circularity",
-                "its minimum",
-                "c_min",
-                reference("c_min").1,
-                "",
-            ),
+            "c_min",
             (&t, &circ_late, kc),
             (rt, &rc_late, argext(&rc_late, true)),
         );
         let t_v_max = flatness(
             "time of the maximum rise velocity",
-            (
-                "rise velocity",
-                "its maximum",
-                "v_max",
-                reference("v_max1").1,
-                " m/s",
-            ),
+            "v_max",
             (&t, &vc, kv),
             (rt, rv, argext(rv, false)),
         );
@@ -372,18 +351,40 @@ impl Observer for Hysing {
     }
 }
 
+/// The circularity with the samples before t = 0.1 s set to NaN: until then it is that of
+/// the lattice-cut circle, not a flow value.
+fn after_start(t: &[f64], c: &[f64]) -> Vec<f64> {
+    t.iter()
+        .zip(c)
+        .map(|(t, c)| if *t < 0.1 { f64::NAN } else { *c })
+        .collect()
+}
+
 /// The metric of a time check, `base` followed by how flat the extremum is: the span of
 /// times over which the run's curve (`run`: times, values, index of the extremum) and the
-/// benchmark's mean curve (`bench`) stay within the value check's tolerance of their
-/// extremum ([`span_within`]). `what` is (the curve, its extremum, the value check, its
-/// tolerance, the tolerance's unit with a leading space, or empty).
+/// benchmark's mean curve (`bench`) stay within the tolerance of the value check `check`
+/// (`c_min` or `v_max`, its tolerance and unit those of [`QUANTITIES`] and [`reference`])
+/// of their extremum ([`span_within`]).
 fn flatness(
     base: &str,
-    what: (&str, &str, &str, f64, &str),
+    check: &str,
     run: (&[f64], &[f64], usize),
     bench: (&[f64], &[f64], usize),
 ) -> String {
-    let (curve, extremum, check, tol, unit) = what;
+    let (curve, extremum) = match check {
+        "c_min" => ("circularity", "its minimum"),
+        _ => ("rise velocity", "its maximum"),
+    };
+    let (_, column, unit) = QUANTITIES
+        .iter()
+        .find(|(id, _, _)| *id == check)
+        .expect("a value check");
+    let tol = reference(column).1;
+    let unit = if *unit == "-" {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
     match (
         span_within(run.0, run.1, run.2, tol),
         span_within(bench.0, bench.1, bench.2, tol),
@@ -468,7 +469,7 @@ mod tests {
         let shifted: Vec<f64> = t.iter().map(|t| t + 0.05).collect();
         let text = flatness(
             "time of the maximum rise velocity",
-            ("rise velocity", "its maximum", "v_max", tol, " m/s"),
+            "v_max",
             (&shifted, &v, kv),
             (&t, &v, kv),
         );

@@ -360,22 +360,11 @@ mod tests {
     /// +0.81 %, printed, not asserted).
     #[test]
     fn contour_of_the_benchmark_bubble() {
-        // Each group's c(3): the last row of the resampled curves the Hysing checks read.
-        let curves =
-            include_str!("../../../reference-data/hysing-tc1/tc1_all_groups_resampled_dt0.01.csv");
-        let header: Vec<&str> = curves.lines().next().expect("header").split(',').collect();
-        let last: Vec<f64> = curves
-            .lines()
-            .last()
-            .expect("rows")
-            .split(',')
-            .map(|x| x.parse().expect("number"))
-            .collect();
-        assert_eq!(last[0], 3.0, "the curves end at t = 3");
-        let c_at_3 = |group: &str| {
-            let col = format!("{group}_circularity");
-            last[header.iter().position(|h| *h == col).expect("column")]
-        };
+        // Each group's c(3): the last sample of the resampled curves the Hysing checks read.
+        use crate::cases::hysing::columns;
+        let last = |pick: &str| *columns(|h| h == pick)[0].last().expect("samples");
+        assert_eq!(last("t"), 3.0, "the curves end at t = 3");
+        let c_at_3 = |group: &str| last(&format!("{group}_circularity"));
         let groups = [
             (
                 "tp2d",
