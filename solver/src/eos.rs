@@ -35,9 +35,7 @@ impl Tait {
 
     /// (ρ/ρ0)^γ: by repeated multiplication when γ is a whole number up to 16 (γ = 7 in
     /// every case here), within 4 ulp of `powf` for γ = 7
-    /// (`ratio_pow_is_within_4_ulp_of_powf`) and faster: the EOS-and-walls stage of the 30k
-    /// dam-break bench takes 0.053 s with it and 0.087 s with `powf` (`validation bench`,
-    /// A/B best of 4, commit 65638e8 against its parent).
+    /// (`ratio_pow_is_within_4_ulp_of_powf`) and cheaper than `powf` (docs/performance.md).
     #[inline(always)]
     fn ratio_pow(&self, rho: f64) -> f64 {
         let x = rho / self.rho0;

@@ -7,12 +7,12 @@
 //!
 //! * [`case`]: case files (TOML), validation, overrides;
 //! * [`kernel`]: the paper's kernel (Eq. 9) beside the cubic spline and Wendland C2;
-//! * [`neighbours`]: cell-linked list with counting sort, parallel neighbour lists;
+//! * [`neighbours`]: cell-linked list with counting sort, parallel neighbour lists, the symmetric pair passes ([`neighbours::scatter`]);
 //! * [`eos`]: the per-phase EOS of Eq. 8;
-//! * [`setup`]: particles from a case's blocks, on the [`lattice`] (square or hexagonal);
+//! * [`setup`]: particles from a case's blocks, on the [`setup::lattice`] (square or hexagonal);
 //! * [`scheme`]: the [`scheme::Simulation`], its step and the stages of the scheme (Eqs.
 //!   4-6): search, pressure, strain rate, forces;
-//! * [`boundary`]: walls (Adami et al. 2012); [`periodic`]: periodic sides;
+//! * [`boundary`]: walls (Adami et al. 2012); periodic sides in [`neighbours::periodic`];
 //! * [`integrate`]: the Verlet and symplectic integrators;
 //! * [`surface`]: surface-tension models, the paper's `zhang2022` (Eqs. 7, 11-16);
 //! * [`timestep`]: the time-step limits; [`health`]: the checks that stop a run that blew up.
@@ -62,16 +62,10 @@ pub mod error;
 pub mod health;
 pub mod integrate;
 pub mod kernel;
-pub mod lattice;
 pub mod neighbours;
 pub mod particles;
-pub mod periodic;
 pub mod phases;
-pub mod projection;
-pub mod scatter;
 pub mod scheme;
 pub mod setup;
-pub mod shifting;
 pub mod surface;
 pub mod timestep;
-pub mod transport_velocity;

@@ -1,62 +1,13 @@
-//! The initial pressure's projection (`[initial.projection]`, `solver::projection`), by
+//! The initial pressure's projection (`[initial.projection]`, `solver::setup::projection`), by
 //! property on whole simulations: in a closed box it keeps the fluid's mass and removes most
 //! of the divergence of the first accelerations of a bubble started from the liquid's
 //! column; under a free surface it builds a still pool's column from a uniform pressure.
 
 mod common;
 
+use common::bubble_box;
 use solver::case::Case;
 use solver::scheme::Simulation;
-
-/// Hysing et al.'s test case 1 at Δx = 0.05 m (R/Δx = 5): a bubble of ρ 100 in a box of
-/// liquid of ρ 1000 started from the liquid's column, surface tension on.
-fn bubble_box(extra: &str) -> Case {
-    let text = format!(
-        r#"
-version = 1
-name = "bubble-box"
-domain = {{ min = [0.0, 0.0], max = [1.0, 2.0] }}
-walls = {{ sides = ["left", "right", "bottom", "top"], condition = "no_slip", free_slip_sides = ["left", "right"] }}
-[[phases]]
-name = "liquid"
-rho0 = 1000.0
-mu = 10.0
-eos = {{ p_r = 57142.857142857145, gamma = 7.0, p0 = 1000.0 }}
-[[phases]]
-name = "gas"
-rho0 = 100.0
-mu = 1.0
-eos = {{ p_r = 22857.142857142857, gamma = 7.0, p0 = 1000.0 }}
-[[blocks]]
-phase = "liquid"
-shape = {{ kind = "rectangle", min = [0.0, 0.0], max = [1.0, 2.0] }}
-cut = [{{ kind = "circle", center = [0.5, 0.5], radius = 0.25 }}]
-[[blocks]]
-phase = "gas"
-shape = {{ kind = "circle", center = [0.5, 0.5], radius = 0.25 }}
-[initial.hydrostatic]
-phase = "liquid"
-surface = 2.0
-{extra}
-[numerics]
-dx = 0.05
-kernel = "wendland_c2"
-eta = 1.5
-viscosity = "morris1997"
-pressure_form = "hu_adams2006"
-[time]
-end = 1.0
-output_interval = 0.1
-step = {{ mode = "adaptive", cfl = 0.25 }}
-[physics]
-gravity = [0.0, -0.98]
-[physics.surface_tension]
-model = "zhang2022"
-sigma = 24.5
-"#
-    );
-    Case::from_toml_str(&text, "bubble-box.toml", &[]).unwrap()
-}
 
 #[test]
 fn in_a_closed_box_the_projection_keeps_the_mass_and_removes_the_starts_divergence() {
@@ -158,27 +109,4 @@ fn under_a_free_surface_the_projection_builds_the_column_from_a_uniform_pressure
         d[2] < 0.2 * d[0],
         "divergence before and after the passes {d:?}"
     );
-}
-
-/// A checkpoint of a projected run restores the projected state as it was written and does
-/// not project again (the restored columns are the run's, not a new start's): the resumed
-/// run goes on bitwise as the run that wrote it.
-#[test]
-fn a_checkpoint_of_a_projected_run_resumes_bitwise_without_projecting_again() {
-    let c = bubble_box("[initial.projection]\npasses = 2");
-    let mut sim = Simulation::new(&c).unwrap();
-    assert_eq!(sim.projection_divergence.len(), 3);
-    for _ in 0..3 {
-        sim.step().unwrap();
-    }
-    let bytes = solver::checkpoint::to_bytes(&sim, b"");
-    for _ in 0..3 {
-        sim.step().unwrap();
-    }
-    let (mut back, _) = solver::checkpoint::from_bytes(&c, &bytes, "ck").unwrap();
-    assert!(back.projection_divergence.is_empty(), "projected again");
-    for _ in 0..3 {
-        back.step().unwrap();
-    }
-    assert_eq!(common::state_bits(&sim), common::state_bits(&back));
 }

@@ -6,63 +6,11 @@
 
 mod common;
 
+use common::periodic_box;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use solver::case::Case;
 use solver::particles::V2;
 use solver::scheme::Simulation;
-
-/// A 0.4 m × 0.4 m box of liquid, periodic in x (and in y unless `walls_y`), with a disk of
-/// a lighter phase near the left side (the translations below carry it across); `extra`
-/// adds keys to `[numerics]` and `physics` to `[physics]`.
-fn case(walls_y: bool, physics: &str, extra: &str) -> Case {
-    let (walls, periodic) = if walls_y {
-        (
-            r#"walls = { sides = ["bottom", "top"] }"#,
-            r#"[["left", "right"]]"#,
-        )
-    } else {
-        ("", r#"[["left", "right"], ["bottom", "top"]]"#)
-    };
-    let text = format!(
-        r#"
-version = 1
-name = "periodic"
-domain = {{ min = [0.0, 0.0], max = [0.4, 0.4] }}
-{walls}
-boundaries = {{ periodic = {periodic} }}
-[[phases]]
-name = "liquid"
-rho0 = 1000.0
-mu = 0.05
-eos = {{ p_r = 2e4, gamma = 7.0 }}
-[[phases]]
-name = "gas"
-rho0 = 500.0
-mu = 0.005
-eos = {{ p_r = 2e4, gamma = 7.0 }}
-[[blocks]]
-phase = "liquid"
-shape = {{ kind = "rectangle", min = [0.0, 0.0], max = [0.4, 0.4] }}
-cut = [{{ kind = "circle", center = [0.1, 0.2], radius = 0.08 }}]
-[[blocks]]
-phase = "gas"
-shape = {{ kind = "circle", center = [0.1, 0.2], radius = 0.08 }}
-[numerics]
-dx = 0.02
-kernel = "wendland_c2"
-eta = 1.3
-{extra}
-[time]
-end = 1.0
-output_interval = 0.1
-step = {{ mode = "adaptive" }}
-[physics]
-{physics}
-"#
-    );
-    Case::from_toml_str(&text, "periodic.toml", &[]).expect("valid case")
-}
 
 /// Random displacements (±0.15 Δx), velocities and densities: a disordered state.
 fn disorder(sim: &mut Simulation, seed: u64) {
@@ -187,7 +135,7 @@ fn a_translated_lattice_keeps_every_neighbour_list_and_rate() {
                 r#"kernel_correction = "bonet_lok1999""#,
                 "shifting = { velocity_scale = 0.1 }",
             ] {
-                let mut sim = Simulation::new(&case(walls_y, physics, extra)).unwrap();
+                let mut sim = Simulation::new(&periodic_box(walls_y, physics, extra)).unwrap();
                 disorder(&mut sim, 7);
                 sim.compute_derivatives();
                 let mut straddled = [false; 2];
@@ -215,7 +163,12 @@ fn a_translated_lattice_keeps_every_neighbour_list_and_rate() {
 fn a_full_periodic_lattice_has_full_neighbourhoods() {
     // Every particle of an undisturbed doubly periodic lattice sees the same number of
     // neighbours, as on an infinite lattice, and the fluid is at rest: a = 0.
-    let sim = Simulation::new(&case(false, "", r#"kernel_correction = "bonet_lok1999""#)).unwrap();
+    let sim = Simulation::new(&periodic_box(
+        false,
+        "",
+        r#"kernel_correction = "bonet_lok1999""#,
+    ))
+    .unwrap();
     let lists = sim.fluid_neighbours();
     assert!(!lists.later_only());
     let counts: Vec<usize> = (0..sim.n_fluid()).map(|i| lists.get(i).len()).collect();
@@ -237,7 +190,7 @@ fn the_noted_split_of_each_list_holds_through_periodic_sides() {
     for extra in ["neighbour_skin = 0.0", "neighbour_skin = 0.3"] {
         for walls_y in [false, true] {
             let physics = r#"surface_tension = { model = "zhang2022", sigma = 0.5 }"#;
-            let mut sim = Simulation::new(&case(walls_y, physics, extra)).unwrap();
+            let mut sim = Simulation::new(&periodic_box(walls_y, physics, extra)).unwrap();
             disorder(&mut sim, 9);
             for step in 0..6 {
                 sim.compute_derivatives();
@@ -263,7 +216,7 @@ fn momentum_is_conserved_in_a_periodic_box() {
         "",
         r#"surface_tension = { model = "morris2000", sigma = 0.5 }"#,
     ] {
-        let mut sim = Simulation::new(&case(false, physics, "")).unwrap();
+        let mut sim = Simulation::new(&periodic_box(false, physics, "")).unwrap();
         disorder(&mut sim, 11);
         sim.compute_derivatives();
         let f = &sim.fluid;
@@ -286,7 +239,7 @@ fn momentum_is_conserved_in_a_periodic_box() {
 
 #[test]
 fn particles_come_back_through_the_opposite_side() {
-    let mut c = case(false, "", "");
+    let mut c = periodic_box(false, "", "");
     c.blocks.truncate(1);
     c.blocks[0].cut.clear();
     c.phases.truncate(1);
@@ -312,7 +265,7 @@ fn particles_come_back_through_the_opposite_side() {
 
 #[test]
 fn the_rates_do_not_depend_on_the_thread_count() {
-    let c = case(
+    let c = periodic_box(
         true,
         r#"surface_tension = { model = "zhang2022", sigma = 0.5 }"#,
         "",
@@ -338,43 +291,4 @@ fn the_rates_do_not_depend_on_the_thread_count() {
         })
     };
     assert_eq!(run(1), run(2));
-}
-
-#[test]
-fn a_checkpoint_of_a_periodic_channel_with_a_moving_wall_resumes_bitwise() {
-    resumes_bitwise("neighbour_skin = 0.0", false);
-}
-
-/// With reused neighbour lists the checkpoint carries their anchors: a run resumed between
-/// two rebuilds goes on bitwise as the run that wrote it.
-#[test]
-fn a_checkpoint_with_reused_neighbour_lists_resumes_bitwise() {
-    resumes_bitwise("neighbour_skin = 0.3", true);
-}
-
-fn resumes_bitwise(numerics: &str, between_rebuilds: bool) {
-    let mut c = case(
-        true,
-        r#"surface_tension = { model = "zhang2022", sigma = 0.5 }"#,
-        numerics,
-    );
-    c.walls.velocity.insert(solver::case::Side::Top, [0.5, 0.0]);
-    let mut sim = Simulation::new(&c).unwrap();
-    for _ in 0..5 {
-        sim.step().unwrap();
-    }
-    if between_rebuilds {
-        // Written between rebuilds: the lists of the initial search are still in use.
-        assert_eq!(sim.neighbour_rebuilds(), 1);
-    }
-    let bytes = solver::checkpoint::to_bytes(&sim, b"x");
-    for _ in 0..5 {
-        sim.step().unwrap();
-    }
-    let (mut back, extra) = solver::checkpoint::from_bytes(&c, &bytes, "ck").unwrap();
-    assert_eq!(extra, b"x");
-    for _ in 0..5 {
-        back.step().unwrap();
-    }
-    assert_eq!(common::state_bits(&sim), common::state_bits(&back));
 }

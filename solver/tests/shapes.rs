@@ -145,7 +145,7 @@ output_interval = 0.1
 step = { mode = "adaptive" }
 "#;
     let case = Case::from_toml_str(text, "hexagonal.toml", &[]).expect("valid case");
-    let lattice = solver::lattice::Lattice::of(&case);
+    let lattice = solver::setup::lattice::Lattice::of(&case);
     let sim = Simulation::new(&case).unwrap();
     let f = &sim.fluid;
     let (cols, rows) = (0.6 / lattice.a, 0.5 / lattice.b);

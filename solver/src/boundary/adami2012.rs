@@ -13,9 +13,9 @@
 
 use crate::case::PressureForm;
 use crate::kernel::Kernel;
+use crate::neighbours::periodic::Periodic;
 use crate::neighbours::ChunkedLists;
 use crate::particles::{Fluid, Sym2, WallParticles, V2};
-use crate::periodic::Periodic;
 use crate::phases::PhaseConsts;
 use rayon::prelude::*;
 

@@ -14,11 +14,14 @@
 
 pub mod expr;
 pub mod field;
+mod numerics;
 mod overrides;
 pub mod probes;
+pub mod regularisation;
 mod schema;
 mod validate;
 
+pub use numerics::*;
 pub use overrides::{apply_override, parse_override};
 pub use schema::*;
 

@@ -20,7 +20,7 @@ use crate::particles::V2;
 /// Particles per parallel task in the integrators' loops.
 pub(crate) const MIN_LEN: usize = 2048;
 
-/// A particle shift ([`crate::shifting`]) added to the position update: each
+/// A particle shift ([`crate::scheme::regularisation`]) added to the position update: each
 /// particle moves by Δt δu besides its velocity, at most `max_step` h.
 #[derive(Debug, Clone, Copy)]
 pub struct Shift<'a> {

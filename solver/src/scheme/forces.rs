@@ -4,7 +4,7 @@
 //! et al. 2019, linearised), the walls (Adami et al. 2012), gravity, surface tension and the
 //! buoyancy of Eq. 6.
 //!
-//! The fluid-fluid pairs are taken once each by the symmetric pass of [`crate::scatter`];
+//! The fluid-fluid pairs are taken once each by the symmetric pass of [`crate::neighbours::scatter`];
 //! the rest is a gather per particle.
 //!
 //! Units: a m/s², dρ/dt kg/(m³ s).
@@ -13,10 +13,10 @@ use super::{Derived, PhaseConsts, Settings};
 use crate::boundary::adami2012;
 use crate::case::{PressureForm, Viscosity};
 use crate::kernel::Kernel;
+use crate::neighbours::periodic::Periodic;
+use crate::neighbours::scatter::{Acc4, BlockScatter};
 use crate::neighbours::ChunkedLists;
 use crate::particles::{Fluid, Sym2, WallParticles, V2};
-use crate::periodic::Periodic;
-use crate::scatter::{Acc4, BlockScatter};
 use rayon::prelude::*;
 
 /// The fluid columns and constants the force pass reads for a neighbour j.
@@ -156,7 +156,7 @@ impl<'a> PairCols<'a> {
 }
 
 /// The fluid-fluid part of the force pass for the pairs (i, j), j > i, of one particle i,
-/// each pair computed once ([`crate::scatter`]): j's share is added to `out[j − i]` and i's
+/// each pair computed once ([`crate::neighbours::scatter`]): j's share is added to `out[j − i]` and i's
 /// returned, as [a_x, a_y, Σ V_j v_ij·∇W_ij, δ-SPH sum]. With the Hu & Adams pressure term
 /// when `HU_ADAMS` (else the paper's p/ρ² form) and the Eq. 5 viscous stress when
 /// `STRAIN_VISCOSITY` (else Morris et al. 1997); Monaghan's artificial viscosity where α > 0

@@ -1,11 +1,11 @@
 //! The initial pressure's projection on a running [`Simulation`] (`[initial.projection]`):
-//! each pass deposits the first accelerations on the grid of [`crate::projection`], adds the
+//! each pass deposits the first accelerations on the grid of [`crate::setup::projection`], adds the
 //! correction p′ to every particle's pressure, sets its density and mass through its
 //! phase's EOS, and recomputes the rates.
 
 use super::Simulation;
 use crate::case::Projection;
-use crate::projection::{self, Grid};
+use crate::setup::projection::{self, Grid};
 
 impl Simulation {
     /// Runs the passes of `pr` on the state at t = 0 and records the grid divergence of the

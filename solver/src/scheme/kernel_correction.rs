@@ -29,9 +29,9 @@
 //! Units: L m⁰ (V m² times ∇W 1/m³ times r m gives a dimensionless M).
 
 use crate::kernel::Kernel;
-use crate::lattice::Lattice;
 use crate::neighbours::ChunkedLists;
 use crate::particles::{Fluid, Sym2, WallParticles, V2};
+use crate::setup::lattice::Lattice;
 use rayon::prelude::*;
 
 /// Support fill (smaller eigenvalue of M over the full lattice's) below which nothing is

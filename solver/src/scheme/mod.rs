@@ -14,7 +14,7 @@
 //!    hydrostatic split of [`pressure`] when the case asks for it) → the optional viscous
 //!    transpose term ([`viscous_transpose`]). The two passes over fluid
 //!    pairs (the search with the strain rate, and the forces) take each pair once and add its
-//!    terms to both particles ([`crate::scatter`]);
+//!    terms to both particles ([`crate::neighbours::scatter`]);
 //! 4. health check ([`crate::health`]): NaN/∞, density band, domain box, in one pass with
 //!    the extremes the next step's limits need.
 //!
@@ -23,36 +23,39 @@
 //!
 //! # Determinism
 //! Neighbour lists are built in chunks fixed by the particles alone; the symmetric pair
-//! passes add in fixed blocks, each in index order ([`crate::scatter`]); every other sum is
+//! passes add in fixed blocks, each in index order ([`crate::neighbours::scatter`]); every other sum is
 //! a gather over a list in its order. So results are bitwise identical for any thread count.
 
 pub mod density_gradient;
+mod evaluate;
 pub mod forces;
 mod initial_projection;
 pub mod kernel_correction;
 pub mod list_reuse;
 pub mod pressure;
+pub mod regularisation;
 pub mod search;
 mod settings;
 pub mod strain_rate;
+mod timing;
 pub mod viscous_transpose;
 
 pub use crate::phases::PhaseConsts;
-pub use crate::shifting;
 pub use settings::{GradientCorrection, Settings};
+pub use timing::StageSeconds;
 
-use crate::boundary::adami2012;
 use crate::case::{Case, Integrator, StepControl, Viscosity};
 use crate::error::{CaseError, Diverged, DivergenceReason};
 use crate::health;
 use crate::integrate::{symplectic, verlet};
 use crate::kernel::KernelKind;
+use crate::neighbours::scatter::BlockScatter;
 use crate::neighbours::ChunkedLists;
 use crate::particles::{Fluid, PermuteScratch, Sym2, WallParticles, V2};
-use crate::scatter::BlockScatter;
 use crate::setup;
-use crate::surface::{self, zhang2022, SurfaceState, SurfaceTension};
+use crate::surface::{zhang2022, SurfaceState};
 use crate::timestep::{self, DtLimits, StateExtremes};
+use evaluate::shift_of;
 use search::Neighbours;
 use std::time::Instant;
 
@@ -83,8 +86,8 @@ pub struct Derived {
     /// the Eq. 5 viscosity. The EOS stage writes the pressure part and the strain-rate stage
     /// adds the viscous one.
     pub stress: Vec<Sym2>,
-    /// Shifting velocity δu of [`shifting`], or the advection velocity's difference ṽ − v
-    /// of [`crate::transport_velocity`], m/s (empty without either).
+    /// Shifting velocity δu of [`regularisation::shifting`], or the advection velocity's difference ṽ − v
+    /// of [`regularisation::transport_velocity`], m/s (empty without either).
     pub shift_velocity: Vec<V2>,
     /// Renormalised density gradient of [`density_gradient`], kg/m⁴ (empty unless the
     /// density diffusion or the transport velocity's density convection uses it).
@@ -95,60 +98,6 @@ pub struct Derived {
     /// The pressure the pair sums read under the hydrostatic split, p − p_h, Pa
     /// ([`pressure`]; empty without the split, when they read p).
     pub split_pressure: Vec<f64>,
-}
-
-/// Wall-clock seconds spent in each stage of the scheme since the simulation was built (or
-/// since [`Simulation::reset_stage_seconds`]); the bench command prints them.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct StageSeconds {
-    /// The health check and the time-step limits (one pass at the end of each step).
-    pub limits_and_health: f64,
-    /// Integrator updates of x, v, ρ.
-    pub integrate: f64,
-    /// Smoothing length, cell sort and permutation of the columns.
-    pub sort: f64,
-    /// Neighbour lists (fluid-fluid with ∇W/r per pair, fluid-wall, wall-fluid) and, with the
-    /// Eq. 5 viscosity, the fluid part of the strain rate summed in the same pass.
-    pub neighbours: f64,
-    /// EOS and wall extrapolation.
-    pub eos_and_walls: f64,
-    /// The surface-tension model.
-    pub surface_tension: f64,
-    /// The Eq. 5 strain rate from the fluid sums of the search, with the walls' part, and
-    /// μ ε̇/ρ² (the fluid pairs' work is in `neighbours`).
-    pub strain_rate: f64,
-    /// The force pass (continuity and momentum).
-    pub forces: f64,
-    /// Particle shifting or the transport velocity (its displacement and extra stress).
-    pub shifting: f64,
-}
-
-impl StageSeconds {
-    /// Every stage with a name for people, in the order of a step.
-    pub fn named(&self) -> [(&'static str, f64); 9] {
-        [
-            ("limits and health", self.limits_and_health),
-            ("integrator", self.integrate),
-            ("sort", self.sort),
-            ("neighbour lists", self.neighbours),
-            ("EOS and walls", self.eos_and_walls),
-            ("surface tension", self.surface_tension),
-            ("strain rate", self.strain_rate),
-            ("forces", self.forces),
-            ("shifting", self.shifting),
-        ]
-    }
-
-    /// The stages of [`Simulation::compute_derivatives`], summed.
-    pub fn derivatives(&self) -> f64 {
-        self.sort
-            + self.neighbours
-            + self.eos_and_walls
-            + self.surface_tension
-            + self.strain_rate
-            + self.forces
-            + self.shifting
-    }
 }
 
 /// A running simulation.
@@ -177,8 +126,8 @@ pub struct Simulation {
     /// Interface flags, curvature, normals and surface-tension accelerations of this step.
     pub surface: SurfaceState,
     surface_scratch: zhang2022::Scratch,
-    shifting_scratch: shifting::Scratch,
-    transport_scratch: crate::transport_velocity::Scratch,
+    shifting_scratch: regularisation::Scratch,
+    transport_scratch: regularisation::transport_velocity::Scratch,
     /// The step the next evaluation's rates are for, s: the transport velocity's ṽ − v
     /// = ½Δt â depends on it (the step under way; at the end of a step, that step's).
     evaluation_dt: f64,
@@ -195,7 +144,7 @@ pub struct Simulation {
     /// step (cleared whenever the derivatives are recomputed).
     next_extremes: Option<StateExtremes>,
     /// With `[initial.projection]`: the RMS grid divergence of the acceleration field at
-    /// t = 0 before each projection pass and after the last, 1/s² (`crate::projection`).
+    /// t = 0 before each projection pass and after the last, 1/s² (`crate::setup::projection`).
     pub projection_divergence: Vec<f64>,
 }
 
@@ -236,7 +185,7 @@ impl Simulation {
             derived: Derived::default(),
             surface: SurfaceState::default(),
             surface_scratch: zhang2022::Scratch::default(),
-            shifting_scratch: shifting::Scratch::default(),
+            shifting_scratch: regularisation::Scratch::default(),
             transport_scratch: Default::default(),
             evaluation_dt: 0.0,
             neighbours: Neighbours::default(),
@@ -411,205 +360,6 @@ impl Simulation {
         Ok(l)
     }
 
-    /// Recomputes every derived quantity and the rates (a, dρ/dt) from positions,
-    /// velocities and densities: the stages of one evaluation, in order.
-    pub fn compute_derivatives(&mut self) {
-        self.evaluate(false);
-    }
-
-    /// [`Simulation::compute_derivatives`]; `restored`: the state (and the anchors of reused
-    /// lists, if any) was just read from a checkpoint, in its stored order.
-    fn evaluate(&mut self, restored: bool) {
-        // The state is about to change: extremes of the last health check no longer hold.
-        self.next_extremes = None;
-        let mut clock = Stopwatch::start();
-        self.sort_for_lists(restored);
-        clock.lap(&mut self.stage.sort);
-        let s = &self.settings;
-        pressure::compute(
-            &self.phases,
-            s.pressure_form,
-            s.pressure_split,
-            s.gravity,
-            &mut self.fluid,
-            &mut self.derived,
-        );
-        clock.lap(&mut self.stage.eos_and_walls);
-        crate::with_kernel!(self.settings.kernel, K => self.evaluate_with::<K>(&mut clock));
-    }
-
-    /// The smoothing length, and the cell sort where the lists are built afresh (with the
-    /// reused lists' anchors and candidates).
-    fn sort_for_lists(&mut self, restored: bool) {
-        let s = &self.settings;
-        search::update_smoothing_length(s, &mut self.fluid);
-        // Reused lists restored with their anchors keep the stored order.
-        let keep = restored && self.neighbours.reuse.valid;
-        let rebuild = !keep && list_reuse::needs_rebuild(s, &self.neighbours.reuse, &self.fluid);
-        if rebuild {
-            search::sort(
-                s,
-                &mut self.neighbours,
-                &mut self.fluid,
-                &mut self.permute_scratch,
-            );
-            if s.neighbour_skin > 0.0 {
-                list_reuse::anchor(s, &mut self.neighbours.reuse, &self.fluid);
-            }
-        }
-        if s.neighbour_skin > 0.0 && (rebuild || keep) {
-            list_reuse::build_candidates(s, &mut self.neighbours.reuse, &self.walls);
-        }
-    }
-
-    /// The stages after the EOS, with the kernel `K`, each timed into its slot.
-    fn evaluate_with<K: crate::kernel::Kernel>(&mut self, clock: &mut Stopwatch) {
-        let s = &self.settings;
-        search::fluid_lists::<K>(
-            s,
-            &self.fluid,
-            &self.derived.volume,
-            &mut self.neighbours,
-            &mut self.strain_sums,
-        );
-        search::wall_lists(s, &self.fluid, &self.walls, &mut self.neighbours);
-        clock.lap(&mut self.stage.neighbours);
-        self.walls_and_correction::<K>();
-        clock.lap(&mut self.stage.eos_and_walls);
-        let s = &self.settings;
-        surface_stage::<K>(
-            self.case.physics.surface_tension.as_ref(),
-            s,
-            &self.fluid,
-            &self.derived,
-            &self.neighbours,
-            &self.walls,
-            &mut self.surface,
-            &mut self.surface_scratch,
-        );
-        clock.lap(&mut self.stage.surface_tension);
-        if s.with_strain_rate() {
-            strain_rate::compute::<K>(
-                &self.phases,
-                &self.strain_sums,
-                &self.derived.kernel_correction,
-                &self.neighbours.fluid_wall,
-                &self.walls,
-                &mut self.fluid,
-                &mut self.derived.stress,
-            );
-        }
-        clock.lap(&mut self.stage.strain_rate);
-        self.rates::<K>();
-        clock.lap(&mut self.stage.forces);
-        self.regularisation::<K>();
-        clock.lap(&mut self.stage.shifting);
-    }
-
-    /// The walls' extrapolated state (with their hydrostatic split) and the kernel gradient
-    /// correction.
-    fn walls_and_correction<K: crate::kernel::Kernel>(&mut self) {
-        let s = &self.settings;
-        adami2012::extrapolate::<K>(
-            &self.fluid,
-            &self.neighbours.wall_fluid,
-            &self.phases,
-            s.gravity,
-            s.clamp_negative_pressure,
-            &mut self.walls,
-        );
-        pressure::split_walls(s.pressure_split, s.gravity, &mut self.walls);
-        match s.kernel_correction {
-            GradientCorrection::Constant(l) => {
-                // One value for every particle: written once, whatever their order.
-                let out = &mut self.derived.kernel_correction;
-                if out.len() != self.fluid.len() {
-                    out.clear();
-                    out.resize(self.fluid.len(), l);
-                }
-            }
-            GradientCorrection::PerParticle => kernel_correction::compute::<K>(
-                s.full_lattice_divergence,
-                &self.fluid,
-                &self.derived.volume,
-                &self.neighbours.fluid,
-                &self.neighbours.fluid_wall,
-                &self.walls,
-                &mut self.derived.kernel_correction,
-            ),
-            GradientCorrection::None => {}
-        }
-    }
-
-    /// The rates a and dρ/dt: the density gradient where the diffusion or the density
-    /// convection reads it, the force pass and the viscous transpose term.
-    fn rates<K: crate::kernel::Kernel>(&mut self) {
-        let s = &self.settings;
-        let convection = s
-            .transport_velocity
-            .as_ref()
-            .is_some_and(|t| t.0.density_correction);
-        if s.renormalised_diffusion || convection {
-            density_gradient::compute(
-                &self.fluid,
-                &self.derived.volume,
-                &self.neighbours.fluid,
-                &mut self.derived.density_gradient,
-            );
-        }
-        let inputs = forces::Inputs {
-            phases: &self.phases,
-            derived: &self.derived,
-            fluid_lists: &self.neighbours.fluid,
-            fluid_wall: &self.neighbours.fluid_wall,
-            walls: &self.walls,
-            surface_accel: self
-                .case
-                .physics
-                .surface_tension
-                .as_ref()
-                .map(|_| &self.surface.accel[..]),
-        };
-        forces::compute::<K>(s, &inputs, &mut self.pair_sums, &mut self.fluid);
-        if s.viscosity_transpose {
-            viscous_transpose::compute(
-                &self.phases,
-                &self.neighbours.fluid,
-                &self.derived.volume,
-                &mut self.fluid,
-            );
-        }
-    }
-
-    /// The transport velocity and particle shifting, where the case asks for them.
-    fn regularisation<K: crate::kernel::Kernel>(&mut self) {
-        let s = &self.settings;
-        transport_stage::<K>(
-            s,
-            self.evaluation_dt,
-            &mut self.fluid,
-            &mut self.derived,
-            &self.neighbours,
-            &self.walls,
-            &mut self.transport_scratch,
-        );
-        if let Some(p) = &s.shifting {
-            shifting::compute::<K>(
-                p,
-                &neighbourhood(
-                    s,
-                    &self.fluid,
-                    &self.derived.volume,
-                    &self.neighbours,
-                    &self.walls,
-                ),
-                s.dx,
-                &mut self.shifting_scratch,
-                &mut self.derived.shift_velocity,
-            );
-        }
-    }
-
     /// How many times the neighbour lists were searched afresh while reused between
     /// evaluations (`numerics.neighbour_skin` > 0; 0 without a skin, which searches at every
     /// evaluation).
@@ -635,7 +385,7 @@ impl Simulation {
         &self.neighbours.fluid
     }
 
-    /// Blocks of the last symmetric force pass ([`crate::scatter`]; for tests).
+    /// Blocks of the last symmetric force pass ([`crate::neighbours::scatter`]; for tests).
     pub fn pair_blocks(&self) -> usize {
         self.pair_sums.blocks()
     }
@@ -666,118 +416,5 @@ impl Simulation {
             Integrator::Symplectic => 2,
         };
         per_eval * evals
-    }
-}
-
-/// The shift of this step's positions, when the case shifts particles or advects them with
-/// the transport velocity.
-fn shift_of<'a>(s: &Settings, derived: &'a Derived) -> Option<crate::integrate::Shift<'a>> {
-    let max_step = match (&s.shifting, &s.transport_velocity) {
-        (Some(p), _) => p.max_step,
-        (None, Some((p, _))) => p.max_step,
-        (None, None) => return None,
-    };
-    Some(crate::integrate::Shift {
-        velocity: &derived.shift_velocity,
-        max_step,
-    })
-}
-
-/// The neighbourhood the surface model and shifting read.
-fn neighbourhood<'a>(
-    s: &Settings,
-    fluid: &'a Fluid,
-    volume: &'a [f64],
-    nb: &'a Neighbours,
-    walls: &'a WallParticles,
-) -> crate::neighbours::Neighbourhood<'a> {
-    crate::neighbours::Neighbourhood {
-        fluid,
-        volume,
-        fluid_lists: &nb.fluid,
-        fluid_wall: &nb.fluid_wall,
-        walls,
-        full_lattice_divergence: s.full_lattice_divergence,
-    }
-}
-
-/// The transport-velocity stage, when the case has it: ṽ − v into the derived shift velocity
-/// for a step `dt`, then the extra stress on the accelerations and the density convection
-/// on the density rates ([`crate::transport_velocity`]).
-fn transport_stage<K: crate::kernel::Kernel>(
-    s: &Settings,
-    dt: f64,
-    fluid: &mut Fluid,
-    derived: &mut Derived,
-    nb: &Neighbours,
-    walls: &WallParticles,
-    scratch: &mut crate::transport_velocity::Scratch,
-) {
-    use crate::transport_velocity as tv;
-    let Some((p, p_b)) = &s.transport_velocity else {
-        return;
-    };
-    // The rates are taken out while the stage reads the rest of the fluid.
-    let (mut acc, mut drho) = (
-        std::mem::take(&mut fluid.acc),
-        std::mem::take(&mut fluid.drho),
-    );
-    let inp = neighbourhood(s, fluid, &derived.volume, nb, walls);
-    tv::compute::<K>(p, &inp, p_b, dt, scratch, &mut derived.shift_velocity);
-    if p.extra_stress {
-        tv::add_extra_stress::<K>(&inp, &derived.shift_velocity, &mut acc);
-    }
-    if p.density_correction {
-        tv::add_density_convection(
-            &derived.shift_velocity,
-            &derived.density_gradient,
-            &mut drho,
-        );
-    }
-    (fluid.acc, fluid.drho) = (acc, drho);
-}
-
-/// The surface-tension stage: the case's model, if any, fills `state`.
-#[allow(clippy::too_many_arguments)]
-fn surface_stage<K: crate::kernel::Kernel>(
-    model: Option<&SurfaceTension>,
-    s: &Settings,
-    fluid: &Fluid,
-    derived: &Derived,
-    nb: &Neighbours,
-    walls: &WallParticles,
-    state: &mut SurfaceState,
-    scratch: &mut zhang2022::Scratch,
-) {
-    match model {
-        None => {}
-        Some(SurfaceTension::Zhang2022(p)) => zhang2022::compute::<K>(
-            p,
-            &neighbourhood(s, fluid, &derived.volume, nb, walls),
-            state,
-            scratch,
-        ),
-        Some(SurfaceTension::Morris2000(p)) => {
-            surface::morris2000::compute::<K>(p, fluid, &nb.fluid, state)
-        }
-        Some(SurfaceTension::Adami2010(p)) => {
-            surface::adami2010::compute::<K>(p, fluid, &nb.fluid, state)
-        }
-    }
-}
-
-/// Wall-clock laps of the stages of one evaluation.
-struct Stopwatch(Instant);
-
-impl Stopwatch {
-    fn start() -> Stopwatch {
-        Stopwatch(Instant::now())
-    }
-
-    /// Adds the time since the last lap (or the start) to `slot`.
-    fn lap(&mut self, slot: &mut f64) {
-        let now = Instant::now();
-        *slot += (now - self.0).as_secs_f64();
-        self.0 = now;
     }
 }

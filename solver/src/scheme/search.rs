@@ -4,9 +4,9 @@
 
 use super::Settings;
 use crate::kernel::Kernel;
+use crate::neighbours::scatter::BlockScatter;
 use crate::neighbours::{CellGrid, ChunkedLists};
 use crate::particles::{Fluid, PermuteScratch, WallParticles};
-use crate::scatter::BlockScatter;
 use rayon::prelude::*;
 
 /// The grids and lists of one evaluation, with their scratch.
@@ -76,7 +76,7 @@ fn pair_grad_factor<K: Kernel>(r: f64, si: &crate::kernel::Scale, hj: f64) -> f6
 
 /// Fluid-fluid lists with ∇W_ij/r_ij stored per pair and, with the Eq. 5 viscosity, the
 /// fluid part of the strain rate summed in the same pass into `strain_sums`, each pair once
-/// ([`crate::scatter`]: Σ_j V_j (v_j − v_i) ⊗ ∇W_ij for i and Σ V_i (v_j − v_i) ⊗ ∇W_ij for
+/// ([`crate::neighbours::scatter`]: Σ_j V_j (v_j − v_i) ⊗ ∇W_ij for i and Σ V_i (v_j − v_i) ⊗ ∇W_ij for
 /// j); the strain-rate stage adds the walls' part once the ghost velocities are known.
 /// Without surface tension every pass over fluid pairs is symmetric and the lists hold only
 /// the later neighbours j > i (half the candidates tested); with it the surface models need

@@ -79,10 +79,10 @@ pub struct Settings {
     /// whole lists.
     pub later_only: bool,
     /// Particle shifting, if on.
-    pub shifting: Option<crate::shifting::Params>,
+    pub shifting: Option<crate::case::regularisation::Shifting>,
     /// The transport-velocity formulation, if on, with p_b of each phase (Pa, by phase
     /// index; 0 where the phase is not advected with ṽ).
-    pub transport_velocity: Option<(crate::transport_velocity::Params, Vec<f64>)>,
+    pub transport_velocity: Option<(crate::case::regularisation::TransportVelocity, Vec<f64>)>,
     /// Lattice spacing Δx, m.
     pub dx: f64,
     /// Whether a negative extrapolated wall pressure is clamped at 0.
@@ -98,7 +98,7 @@ pub struct Settings {
     /// Position divergence of a full lattice for this kernel and η (free-surface detection).
     pub full_lattice_divergence: f64,
     /// The periodic axes of the domain box.
-    pub periodic: crate::periodic::Periodic,
+    pub periodic: crate::neighbours::periodic::Periodic,
     /// Skin of the reused neighbour lists, a fraction of 2 h_max (0: a fresh search at every
     /// evaluation).
     pub neighbour_skin: f64,
@@ -144,7 +144,7 @@ impl Settings {
             KernelCorrection::None => GradientCorrection::None,
             KernelCorrection::BonetLok1999 => GradientCorrection::PerParticle,
             KernelCorrection::Lattice => {
-                let lattice = crate::lattice::Lattice::of(case);
+                let lattice = crate::setup::lattice::Lattice::of(case);
                 GradientCorrection::Constant(crate::with_kernel!(n.kernel, K => {
                     super::kernel_correction::lattice_correction::<K>(&lattice, n.dx, n.eta)
                 }))
@@ -190,7 +190,10 @@ impl Settings {
                         (p.name.as_str(), p.rho0, c0)
                     })
                     .collect();
-                (t.clone(), t.background_pressures(&phases))
+                (
+                    t.clone(),
+                    super::regularisation::transport_velocity::background_pressures(t, &phases),
+                )
             }),
             dx: n.dx,
             clamp_negative_pressure: case.walls.clamp_negative_pressure,
@@ -222,7 +225,7 @@ impl Settings {
                 if axes[0] { hi[0] } else { hi[0] + pad },
                 if axes[1] { hi[1] } else { hi[1] + pad },
             ),
-            periodic: crate::periodic::Periodic::new(lo, hi, axes),
+            periodic: crate::neighbours::periodic::Periodic::new(lo, hi, axes),
             neighbour_skin: n.neighbour_skin,
             pressure_split: n.pressure_split.as_ref().map(|sp| {
                 let k = case.phase_index(&sp.phase).expect("validated");

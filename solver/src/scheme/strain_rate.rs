@@ -7,9 +7,9 @@
 use super::PhaseConsts;
 use crate::boundary::adami2012;
 use crate::kernel::Kernel;
+use crate::neighbours::scatter::BlockScatter;
 use crate::neighbours::ChunkedLists;
 use crate::particles::{Fluid, Sym2, WallParticles};
-use crate::scatter::BlockScatter;
 use rayon::prelude::*;
 
 /// Writes `fluid.strain` and adds μ ε̇/ρ² to `stress`: `sums` holds the fluid part

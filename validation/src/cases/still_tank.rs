@@ -113,7 +113,7 @@ impl Observer for StillTank {
             expect: Expect::rel(1.0, 0.02),
             unit: "1".into(),
             source: "hydrostatics: p = ρ0 g d".into(),
-            basis: "discretisation error measured: the same tank at Δx = 1 cm holds 0.73 % (Wendland C2, h/Δx = 1.5) and 0.38 % (cubic spline, h/Δx = 1.3) row by row (solver/tests/physics.rs, hydrostatic_tank_holds_water)".into(),
+            basis: "discretisation error measured: the same tank at Δx = 1 cm holds 0.73 % (Wendland C2, h/Δx = 1.5) and 0.38 % (cubic spline, h/Δx = 1.3) row by row (solver/tests/hydrostatics.rs, hydrostatic_tank_holds_water)".into(),
         })]
     }
 }

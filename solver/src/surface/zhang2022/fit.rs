@@ -3,9 +3,9 @@
 //! band thickness and the force per unit mass (Eq. 7 normalised, see the module doc).
 
 use super::{weight, Curve, FitPoints, Inputs, Magnitude, NormalSign, Params, Scratch, Split};
+use crate::neighbours::periodic::Periodic;
 use crate::neighbours::CellGrid;
 use crate::particles::{Fluid, V2};
-use crate::periodic::Periodic;
 use crate::surface::{Interface, SurfaceState};
 use rayon::prelude::*;
 

@@ -3,9 +3,9 @@
 //! conservatively over its neighbours).
 
 use super::{weight, weight_sq, Params, Scratch};
+use crate::neighbours::periodic::Periodic;
 use crate::neighbours::ChunkedLists;
 use crate::particles::{Fluid, V2};
-use crate::periodic::Periodic;
 use crate::surface::{Interface, SurfaceState};
 use rayon::prelude::*;
 

@@ -11,7 +11,7 @@
 //! * **Extra stress** (the second term of their Eq. 8):
 //!   dv_i/dt += (1/m_i) Σ_j (V_i² + V_j²) ½(A_i + A_j)·∇_iW_ij, with
 //!   (A·∇W)_α = ρ v_α (ṽ − v)·∇W. Each fluid pair's terms on i and j are m_i a_i = −m_j a_j,
-//!   so the term conserves momentum (`physics::total_momentum_is_conserved_to_round_off`);
+//!   so the term conserves momentum (`conservation::total_momentum_is_conserved_to_round_off`);
 //!   wall particles carry A = 0.
 //! * **Background pressure.** p_b,k = `background_factor` ρ0,k c² for phase k, with c the
 //!   largest c0 of the case's phases: for one phase, Adami et al.'s p_b = p0 = ρ0 c0² (their
@@ -27,7 +27,7 @@
 //! * **Free surfaces and interfaces.** Adami et al. write the formulation for confined flows:
 //!   at a free surface the truncated kernel makes â point out of the fluid. A particle in
 //!   the free-surface band moves only along the surface: the treatment of
-//!   [`crate::shifting`]. An interface needs none: the sum runs over both phases with
+//!   [`super::shifting`]. An interface needs none: the sum runs over both phases with
 //!   weights V_i² + V_j², so the particles on each side push each other off it (on a
 //!   perturbed two-phase lattice they settle 0.37 Δx from it and none crosses,
 //!   `regularisation::the_transport_velocity_never_carries_a_particle_across_an_interface`);
@@ -47,112 +47,33 @@
 //!
 //! Units: p_b Pa; â m/s²; ṽ − v m/s; A Pa (kg/(m s²)).
 
+use super::{constrained_sums, Constraint, Inputs};
+use crate::case::regularisation::TransportVelocity as Params;
 use crate::kernel::Kernel;
 use crate::particles::{Fluid, V2};
-use crate::shifting::{self, Constraint};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 
-fn default_factor() -> f64 {
-    1.0
+/// p_b of each phase, Pa (0 for a phase not advected with ṽ), from each phase's name,
+/// ρ0 and c0.
+pub fn background_pressures(p: &Params, phases: &[(&str, f64, f64)]) -> Vec<f64> {
+    let c = phases.iter().map(|p| p.2).fold(0.0, f64::max);
+    phases
+        .iter()
+        .map(|&(name, rho0, _)| {
+            let on = p.phases.is_empty() || p.phases.iter().any(|p| p == name);
+            if on {
+                p.background_factor * rho0 * c * c
+            } else {
+                0.0
+            }
+        })
+        .collect()
 }
-fn default_max_step() -> f64 {
-    0.1
-}
-fn default_threshold() -> f64 {
-    0.75
-}
-fn default_true() -> bool {
-    true
-}
-
-/// Parameters (`[numerics.transport_velocity]`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Params {
-    /// p_b of phase k in units of ρ0,k c², c the largest c0 of the phases; dimensionless.
-    #[serde(default = "default_factor")]
-    pub background_factor: f64,
-    /// Names of the phases advected with ṽ; every phase when empty.
-    #[serde(default)]
-    pub phases: Vec<String>,
-    /// Whether the momentum equation carries the extra stress A.
-    #[serde(default = "default_true")]
-    pub extra_stress: bool,
-    /// Whether a particle next to another phase moves only along the interface.
-    #[serde(default)]
-    pub interface: bool,
-    /// Whether the continuity equation carries the convective term (ṽ − v)·∇ρ.
-    #[serde(default = "default_true")]
-    pub density_correction: bool,
-    /// Largest displacement ½Δt² |â| per step, in units of the particle's h.
-    #[serde(default = "default_max_step")]
-    pub max_step: f64,
-    /// Fraction of the full-lattice position divergence below which a particle is on a free
-    /// surface.
-    #[serde(default = "default_threshold")]
-    pub free_surface_threshold: f64,
-}
-
-impl Params {
-    /// Checks the parameters against the case's phase names; `key` is the section's path.
-    pub fn validate(
-        &self,
-        file: &str,
-        key: &str,
-        phase_names: &[&str],
-    ) -> Result<(), crate::error::CaseError> {
-        use crate::error::positive;
-        positive(
-            file,
-            &format!("{key}.background_factor"),
-            self.background_factor,
-        )?;
-        positive(file, &format!("{key}.max_step"), self.max_step)?;
-        positive(
-            file,
-            &format!("{key}.free_surface_threshold"),
-            self.free_surface_threshold,
-        )?;
-        if let Some(p) = self
-            .phases
-            .iter()
-            .find(|p| !phase_names.contains(&p.as_str()))
-        {
-            return Err(crate::error::CaseError::invalid(
-                file,
-                format!("{key}.phases"),
-                format!("no phase named '{p}' (phases: {})", phase_names.join(", ")),
-            ));
-        }
-        Ok(())
-    }
-
-    /// p_b of each phase, Pa (0 for a phase not advected with ṽ), from each phase's name,
-    /// ρ0 and c0.
-    pub fn background_pressures(&self, phases: &[(&str, f64, f64)]) -> Vec<f64> {
-        let c = phases.iter().map(|p| p.2).fold(0.0, f64::max);
-        phases
-            .iter()
-            .map(|&(name, rho0, _)| {
-                let on = self.phases.is_empty() || self.phases.iter().any(|p| p == name);
-                if on {
-                    self.background_factor * rho0 * c * c
-                } else {
-                    0.0
-                }
-            })
-            .collect()
-    }
-}
-
-/// What the stage reads.
-pub use crate::neighbours::Neighbourhood as Inputs;
 
 /// Scratch of the stage.
 #[derive(Debug, Clone, Default)]
 pub struct Scratch {
-    sums: shifting::Scratch,
+    sums: super::Scratch,
 }
 
 /// Writes ṽ − v = ½Δt â of every particle into `out` (m/s); `p_b` by phase index, Pa;
@@ -176,7 +97,7 @@ pub fn compute<K: Kernel>(
         free_surface_threshold: p.free_surface_threshold,
         interface: p.interface,
     };
-    shifting::constrained_sums::<K, _>(inp, &rule, weight, coefficient, &mut scratch.sums, out);
+    constrained_sums::<K, _>(inp, &rule, weight, coefficient, &mut scratch.sums, out);
 }
 
 /// Adds the extra stress of Eq. 8 to `acc` (m/s²) from the advection velocity's difference
@@ -235,9 +156,9 @@ mod tests {
     fn every_phase_takes_its_density_times_the_largest_sound_speed_squared() {
         let p: Params = toml::from_str("").unwrap();
         let phases = [("liquid", 1000.0, 10.0), ("gas", 100.0, 30.0)];
-        assert_eq!(p.background_pressures(&phases), vec![9.0e5, 9.0e4]);
+        assert_eq!(background_pressures(&p, &phases), vec![9.0e5, 9.0e4]);
         let gas_only: Params =
             toml::from_str("phases = [\"gas\"]\nbackground_factor = 0.5").unwrap();
-        assert_eq!(gas_only.background_pressures(&phases), vec![0.0, 4.5e4]);
+        assert_eq!(background_pressures(&gas_only, &phases), vec![0.0, 4.5e4]);
     }
 }

@@ -20,12 +20,10 @@ use rayon::prelude::*;
 /// Four sums per particle (the force pass's a_x, a_y, Σ V_j v_ij·∇W_ij and the δ-SPH sum).
 pub type Acc4 = [f64; 4];
 
-/// The longest block chosen when the reach does not ask for more, in particles. Measured
-/// once (a temporary print in [`BlockScatter::plan`] at commit 1d1c903): in the dam-break bench the
-/// reach decides (one row of cells across the wide tank: 30k particles, reach 2,486, 13
-/// blocks; 1e6, reach 14,279, 70 blocks), so there a spill is as long as its block; in the
-/// two-phase cases n/16 does (Hysing at 12,800 particles: reach 337, blocks of 832, 16
-/// blocks; rising bubble at 1,600: reach 100, blocks of 128).
+/// The longest block chosen when the reach does not ask for more, in particles. In a wide
+/// tank the reach (one row of cells) decides the block length, so a spill is as long as its
+/// block; in a compact two-phase box n/16 does ([`BlockScatter::plan`]; docs/performance.md
+/// gives the blocks of the benches).
 pub const MAX_BLOCK: usize = 2048;
 
 /// The shortest block, in particles.
