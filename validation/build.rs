@@ -32,7 +32,33 @@ const SOURCES: [&str; 8] = [
     "../Cargo.lock",
 ];
 
+/// Writes `$OUT_DIR/case_files.rs`: every `cases/*.toml` as (file name, text), sorted by name,
+/// so the binary carries its case files and a new file is registered without code.
+fn embed_case_files() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .expect("validation/cases exists")
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    names.sort();
+    let mut out = String::from("/// Every case file of `validation/cases/`: (file name, text).\npub const CASE_FILES: &[(&str, &str)] = &[\n");
+    for n in &names {
+        let path = dir.join(n);
+        out.push_str(&format!(
+            "    ({n:?}, include_str!({:?})),\n",
+            path.display().to_string()
+        ));
+    }
+    out.push_str("];\n");
+    let target = std::path::Path::new(&std::env::var("OUT_DIR").expect("cargo sets OUT_DIR"))
+        .join("case_files.rs");
+    std::fs::write(target, out).expect("OUT_DIR is writable");
+}
+
 fn main() {
+    embed_case_files();
     let commit = git(&["rev-parse", "--short=12", "HEAD"]);
     let status: Vec<&str> = ["status", "--porcelain", "--untracked-files=no", "--"]
         .into_iter()

@@ -36,7 +36,8 @@ fn harness_cases(c: &mut Criterion) {
         let case = cases::find(name)
             .expect("registered case")
             .load(Profile::Standard, &sets)
-            .expect("case loads");
+            .expect("case loads")
+            .case;
         let mut sim = Simulation::new(&case).expect("case sets up");
         for _ in 0..10 {
             sim.step().expect("warm-up steps");

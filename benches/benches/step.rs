@@ -15,7 +15,9 @@ fn case(text: &str, sets: &[(&str, String)]) -> Case {
         .iter()
         .map(|(k, v)| (k.to_string(), v.clone()))
         .collect();
-    Case::from_toml_str(text, "bench.toml", &o).expect("bench case loads")
+    validation::cases::file::load(text, "bench.toml", &validation::cases::file::parsed(&o))
+        .expect("bench case loads")
+        .case
 }
 
 fn steps(c: &mut Criterion) {

@@ -306,61 +306,6 @@ const EDITS: &[(&str, &str, &str)] = &[
         "walls = { sides = [\"left\", \"right\", \"bottom\", \"top\"] }",
         "walls = { sides = [\"left\", \"right\", \"bottom\", \"top\"], velocity = { top = [1.0, 0.5] } }",
     ),
-    (
-        "unknown probe kind",
-        "[time]",
-        "[[probes]]\nname = \"p\"\nkind = \"vorticity\"\n[time]",
-    ),
-    (
-        "probe on an unknown phase",
-        "[time]",
-        "[[probes]]\nname = \"c\"\nkind = \"centroid\"\nphase = \"oil\"\n[time]",
-    ),
-    (
-        "probe on an unknown label",
-        "[time]",
-        "[[probes]]\nname = \"c\"\nkind = \"area\"\nlabel = \"drop\"\n[time]",
-    ),
-    (
-        "unknown key in a probe",
-        "[time]",
-        "[[probes]]\nname = \"c\"\nkind = \"area\"\nphsae = \"gas\"\n[time]",
-    ),
-    (
-        "probe declared twice",
-        "[time]",
-        "[[probes]]\nname = \"c\"\nkind = \"area\"\n[[probes]]\nname = \"c\"\nkind = \"kinetic_energy\"\n[time]",
-    ),
-    (
-        "check on an undeclared probe",
-        "[time]",
-        "[[probes]]\nname = \"c\"\nkind = \"centroid\"\n[[checks]]\nprobe = \"c\"\nkind = \"final\"\nreference = 0.5\ntolerance = 0.01\ntolerance_kind = \"abs\"\nsource = \"s\"\nbasis = \"b\"\n[time]",
-    ),
-    (
-        "check without a reference",
-        "[time]",
-        "[[probes]]\nname = \"e\"\nkind = \"kinetic_energy\"\n[[checks]]\nprobe = \"e\"\nkind = \"max\"\ntolerance = 0.01\ntolerance_kind = \"abs\"\nsource = \"s\"\nbasis = \"b\"\n[time]",
-    ),
-    (
-        "check without a basis",
-        "[time]",
-        "[[probes]]\nname = \"e\"\nkind = \"kinetic_energy\"\n[[checks]]\nprobe = \"e\"\nkind = \"max\"\nreference = 1.0\ntolerance = 0.01\ntolerance_kind = \"abs\"\nsource = \"s\"\nbasis = \"\"\n[time]",
-    ),
-    (
-        "rms check with neither file nor curve",
-        "[time]",
-        "[[probes]]\nname = \"e\"\nkind = \"kinetic_energy\"\n[[checks]]\nprobe = \"e\"\nkind = \"rms_to_curve\"\ntolerance = 0.01\nsource = \"s\"\nbasis = \"b\"\n[time]",
-    ),
-    (
-        "rms check with a bad curve",
-        "[time]",
-        "[[probes]]\nname = \"e\"\nkind = \"kinetic_energy\"\n[[checks]]\nprobe = \"e\"\nkind = \"rms_to_curve\"\ncurve = \"exp(-x*t)\"\ntolerance = 0.01\nsource = \"s\"\nbasis = \"b\"\n[time]",
-    ),
-    (
-        "field probe at a non-finite point",
-        "[time]",
-        "[[probes]]\nname = \"u\"\nkind = \"field\"\nquantity = \"u\"\npoint = [0.5, nan]\n[time]",
-    ),
 ];
 
 fn error_for(text: &str) -> String {

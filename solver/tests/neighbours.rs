@@ -240,7 +240,7 @@ fn reused_lists_keep_the_walls_rates() {
                 ("numerics.integrator".to_string(), integrator.to_string()),
                 ("numerics.neighbour_skin".to_string(), skin.to_string()),
             ];
-            let case = Case::from_toml_str(text, "dam-break-wet.toml", &sets).unwrap();
+            let case = common::harness_case(text, "dam-break-wet.toml", &sets);
             let mut sim = Simulation::new(&case).unwrap();
             for _ in 0..400 {
                 sim.step().unwrap();

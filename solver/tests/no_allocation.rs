@@ -2,7 +2,8 @@
 //! (`allocation-counter` counts per thread, so the step runs on a one-thread pool that
 //! includes the measuring thread.)
 
-use solver::case::Case;
+mod common;
+
 use solver::scheme::Simulation;
 
 fn count_step_allocations(pool: &rayon::ThreadPool, text: &str, sets: &[(&str, &str)]) -> u64 {
@@ -10,7 +11,7 @@ fn count_step_allocations(pool: &rayon::ThreadPool, text: &str, sets: &[(&str, &
         .iter()
         .map(|(k, v)| (k.to_string(), v.to_string()))
         .collect();
-    let case = Case::from_toml_str(text, "case.toml", &o).unwrap();
+    let case = common::harness_case(text, "case.toml", &o);
     pool.install(|| {
         let mut sim = Simulation::new(&case).unwrap();
         for _ in 0..20 {

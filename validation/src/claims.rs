@@ -373,11 +373,10 @@ fn expected(k: &Check) -> String {
 
 /// A measure, judged from the results.
 fn measure_row(results: &[CaseResult], ms: &Measure) -> MeasureRow {
-    use crate::cases::rising::{coarse_name, fine_name};
     let names = [
-        fine_name(ms.case),
+        format!("{}-fine", ms.case),
         ms.case.to_string(),
-        coarse_name(ms.case),
+        format!("{}-coarse", ms.case),
     ];
     let levels: Vec<Reading> = names
         .iter()
@@ -503,8 +502,11 @@ mod tests {
 
     #[test]
     fn every_measure_names_a_registered_case() {
-        let mut names: Vec<&str> = crate::cases::registry().iter().map(|r| r.name).collect();
-        names.extend(crate::cases::derived().iter().map(|d| d.name));
+        let mut names: Vec<&str> = crate::cases::registry()
+            .iter()
+            .map(|r| r.name.as_str())
+            .collect();
+        names.extend(crate::cases::derived().iter().map(|d| d.name.as_str()));
         for c in claims() {
             for ms in &c.measures {
                 for case in std::iter::once(ms.case).chain(ms.wc) {

@@ -278,7 +278,8 @@ mod tests {
         let case = crate::cases::find("still-tank")
             .unwrap()
             .load(crate::cases::Profile::Quick, &[])
-            .unwrap();
+            .unwrap()
+            .case;
         let base = Simulation::new(&case).unwrap();
         let moved = |k: u64| {
             let mut sim = base.clone();

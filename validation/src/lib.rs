@@ -10,6 +10,7 @@ pub mod convergence;
 pub mod ensemble;
 pub mod metrics;
 pub mod plots;
+pub mod probes;
 pub mod report;
 pub mod results;
 pub mod runner;

@@ -3,7 +3,7 @@
 use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use validation::cases::{self, Generic, Profile};
+use validation::cases::{self, Profile};
 use validation::results::{read_results, CaseResult, Status};
 use validation::runner::{self, Job};
 
@@ -96,7 +96,7 @@ impl Common {
     /// The ensemble size of case `name`: `--ensemble`, else the case's default.
     fn members(&self, name: &str) -> u64 {
         self.ensemble
-            .unwrap_or_else(|| cases::default_members(name, self.profile))
+            .unwrap_or_else(|| cases::find(name).map_or(1, |r| r.members(self.profile)))
     }
 }
 
@@ -155,18 +155,19 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
 }
 
 fn job_for(name: &str, c: &Common) -> Result<Job<'static>, Box<CaseResult>> {
+    let error = |n: &str, e: String| Box::new(runner::error_result(n, c.profile, e));
     if let Some(reg) = cases::find(name) {
-        let case = reg
+        let loaded = reg
             .load(c.profile, &c.sets)
-            .map_err(|e| Box::new(runner::error_result(reg.name, c.profile, e.to_string())))?;
+            .map_err(|e| error(&reg.name, e.to_string()))?;
         let observer = reg
-            .observe(&case)
-            .map_err(|e| Box::new(runner::error_result(reg.name, c.profile, e.to_string())))?;
+            .observe(&loaded)
+            .map_err(|e| error(&reg.name, e.to_string()))?;
         return Ok(Job {
-            name: reg.name.to_string(),
+            name: reg.name.clone(),
             profile: c.profile,
-            case,
-            file: reg.file.to_string(),
+            case: loaded.case,
+            file: reg.file.clone(),
             observer,
             checkpoint_every: None,
             resume: false,
@@ -176,10 +177,8 @@ fn job_for(name: &str, c: &Common) -> Result<Job<'static>, Box<CaseResult>> {
     }
     let path = Path::new(name);
     if path.extension().is_some_and(|e| e == "toml") || path.exists() {
-        let case = solver::case::Case::from_file_with_overrides(path, &c.sets)
-            .map_err(|e| Box::new(runner::error_result(name, c.profile, e.to_string())))?;
-        let declared = cases::declared::Declared::new(&case, name, path.parent())
-            .map_err(|e| Box::new(runner::error_result(name, c.profile, e.to_string())))?;
+        let (loaded, observer) =
+            cases::load_path(path, c.profile, &c.sets).map_err(|e| error(name, e.to_string()))?;
         let stem = path
             .file_stem()
             .and_then(|s| s.to_str())
@@ -188,24 +187,23 @@ fn job_for(name: &str, c: &Common) -> Result<Job<'static>, Box<CaseResult>> {
         return Ok(Job {
             name: stem,
             profile: c.profile,
-            case,
+            case: loaded.case,
             file: name.to_string(),
-            observer: cases::declared::WithDeclared::boxed(Box::new(Generic), declared),
+            observer,
             checkpoint_every: None,
             resume: false,
             vtk: c.vtk,
             member: 0,
         });
     }
-    let names: Vec<&str> = cases::registry().iter().map(|r| r.name).collect();
-    Err(Box::new(runner::error_result(
+    let names: Vec<&str> = cases::registry().iter().map(|r| r.name.as_str()).collect();
+    Err(error(
         name,
-        c.profile,
         format!(
             "no case named `{name}` and no such case file; registered cases: {}",
             names.join(", ")
         ),
-    )))
+    ))
 }
 
 /// Writes `text` to standard output. A reader that has gone away (`validation list | head`)
@@ -324,10 +322,12 @@ fn exit_for(results: &[CaseResult]) -> ExitCode {
 fn bench(a: BenchArgs) -> ExitCode {
     let load = |sets: &[(String, String)]| -> Result<solver::case::Case, String> {
         match cases::find(&a.case) {
-            Some(reg) => reg.load(Profile::Standard, sets).map_err(|e| e.to_string()),
-            None => solver::case::Case::from_file_with_overrides(Path::new(&a.case), sets)
-                .map_err(|e| e.to_string()),
+            Some(reg) => reg.load(Profile::Standard, sets),
+            None => cases::load_path(Path::new(&a.case), Profile::Standard, sets)
+                .map(|(loaded, _)| loaded),
         }
+        .map(|loaded| loaded.case)
+        .map_err(|e| e.to_string())
     };
     let mut case = match load(&a.sets) {
         Ok(c) => c,
@@ -417,10 +417,10 @@ fn derive_all(out: &Path) -> Vec<CaseResult> {
         if inputs.len() != d.inputs.len() {
             continue;
         }
-        let r = validation::ensemble::derive_over_members(out, &inputs, |m| (d.derive)(d.name, m));
+        let r = validation::ensemble::derive_over_members(out, &inputs, |m| d.derive(m));
         if let Ok(text) = serde_json::to_string_pretty(&r) {
             let _ = validation::results::write_atomic(
-                &out.join(d.name).join("result.json"),
+                &out.join(&d.name).join("result.json"),
                 text.as_bytes(),
             );
         }
@@ -432,6 +432,10 @@ fn derive_all(out: &Path) -> Vec<CaseResult> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = cases::check_registry() {
+        eprintln!("error: the case files do not register: {e}");
+        return ExitCode::from(2);
+    }
     if let Some(n) = cli.threads {
         if n == 0 {
             eprintln!("error: --threads must be at least 1");
@@ -452,19 +456,36 @@ fn main() -> ExitCode {
     }
 }
 
-/// `list`: the registered cases and the derived results.
+/// `list`: the registered cases, file by file (each run with its variant's reason and its
+/// level), and the derived results.
 fn list() -> ExitCode {
     use std::fmt::Write;
     let mut text = String::from(
         "profiles: quick (tests), standard (default), paper (the paper's resolution)\n",
     );
+    let mut file = "";
     for r in cases::registry() {
-        let _ = writeln!(text, "{:<36} {}", r.name, r.summary);
+        if r.file != file {
+            file = &r.file;
+            let _ = writeln!(text, "\n{file}: {}", r.file_summary);
+        }
+        let mut what = Vec::new();
+        if let Some(reason) = &r.reason {
+            what.push(format!("variant: {reason}"));
+        }
+        if let Some(level) = &r.level {
+            what.push(format!("level: {level}"));
+        }
+        if what.is_empty() {
+            what.push("the file as written".to_string());
+        }
+        let _ = writeln!(text, "  {:<42} {}", r.name, what.join("; "));
     }
+    text.push_str("\nderived results:\n");
     for d in cases::derived() {
         let _ = writeln!(
             text,
-            "{:<36} {} (derived from {})",
+            "  {:<42} {} (from {})",
             d.name,
             d.summary,
             d.inputs.join(", ")
@@ -520,7 +541,7 @@ fn combined(ran: Vec<CaseResult>, members: u64, out: &Path) -> CaseResult {
 /// `all`: every case of the shard (`--jobs` of them at a time, the largest first), the
 /// derived results, the report.
 fn all(a: AllArgs) -> ExitCode {
-    let names: Vec<&str> = cases::registry().iter().map(|r| r.name).collect();
+    let names: Vec<&str> = cases::registry().iter().map(|r| r.name.as_str()).collect();
     let mine: Vec<String> = names
         .iter()
         .enumerate()
@@ -594,7 +615,7 @@ fn largest_first(names: &[String], c: &Common) -> Vec<String> {
             .map(|r| r.particles as f64 * r.steps as f64)
     };
     let estimate = |name: &str| {
-        let case = cases::find(name)?.load(c.profile, &c.sets).ok()?;
+        let case = cases::find(name)?.load(c.profile, &c.sets).ok()?.case;
         let sim = solver::scheme::Simulation::new(&case).ok()?;
         Some(sim.n_fluid() as f64 * case.time.end / sim.limits().dt)
     };

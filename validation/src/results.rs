@@ -9,8 +9,19 @@ pub(crate) fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64,
 }
 
 /// How a tolerance is applied: one type for the registered checks and the ones a case file
-/// declares (`solver::case::probes`).
-pub use solver::case::probes::Tolerance as ToleranceKind;
+/// declares ([`crate::probes::spec`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ToleranceKind {
+    /// |value − reference| ≤ tolerance.
+    Abs,
+    /// |value − reference| ≤ tolerance · |reference|.
+    Rel,
+    /// value ≥ reference − tolerance (a one-sided claim such as "more than 0.3 m/s").
+    AtLeast,
+    /// value ≤ reference + tolerance (a one-sided claim such as "less than 0.03 m/s").
+    AtMost,
+}
 
 /// One metric compared with its reference.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

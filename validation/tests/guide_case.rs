@@ -137,10 +137,11 @@ fn the_guide_case_runs_and_its_checks_reach_the_report() {
 #[test]
 fn a_case_without_checks_is_not_called_a_pass() {
     let dir = empty_dir("no-checks");
-    // The project's hydrostatic tank as a file declares no checks of its own (its checks
-    // come with the registered case); shortened and coarsened to a few steps.
-    let tank = concat!(env!("CARGO_MANIFEST_DIR"), "/cases/hydrostatic-tank.toml");
-    std::fs::copy(tank, dir.join("tank.toml")).unwrap();
+    // The project's still tank as a plain file, without the harness's sections (its checks
+    // come with the observer its `[harness]` names); shortened and coarsened to a few steps.
+    let tank = include_str!("../cases/still-tank.toml");
+    let plain = &tank[..tank.find("\n[harness]").expect("the file has a [harness]")];
+    std::fs::write(dir.join("tank.toml"), plain).unwrap();
     let run = validation(
         &dir,
         &[

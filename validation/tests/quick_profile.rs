@@ -72,9 +72,9 @@ fn quick_profile_writes_every_result_and_the_summary() {
     let cases = summary["cases"].as_array().unwrap();
     let mut names: Vec<&str> = validation::cases::registry()
         .iter()
-        .map(|r| r.name)
+        .map(|r| r.name.as_str())
         .collect();
-    names.extend(validation::cases::derived().iter().map(|d| d.name));
+    names.extend(validation::cases::derived().iter().map(|d| d.name.as_str()));
     assert_eq!(cases.len(), names.len(), "{stderr}");
     let mut snap = String::new();
     for (c, name) in cases.iter().zip(&names) {
@@ -203,7 +203,7 @@ fn assert_same_summaries(sharded: &Path, whole: &Path) {
 fn assert_same_files(sharded: &Path, whole: &Path) {
     let names: Vec<&str> = validation::cases::registry()
         .iter()
-        .map(|r| r.name)
+        .map(|r| r.name.as_str())
         .collect();
     let mut compared = 0;
     for name in &names {

@@ -10,19 +10,21 @@
 //!
 //! Overrides (`--set numerics.kernel=wendland_c2`, in `overrides`) are applied to the TOML
 //! tree between steps 1 and 2, so an overridden value is checked exactly like a written one.
+//! A caller that owns sections of the file beside the solver's (the harness's profiles,
+//! variants, probes and checks) parses the text with [`parse_toml`], takes its sections out
+//! of the tree and reads the rest with [`Case::from_table`].
 //! The schema (every section and key) is in `schema`.
 
 pub mod expr;
 pub mod field;
 mod numerics;
 mod overrides;
-pub mod probes;
 pub mod regularisation;
 mod schema;
 mod validate;
 
 pub use numerics::*;
-pub use overrides::{apply_override, parse_override};
+pub use overrides::{apply_override, apply_override_value, parse_override, parse_value};
 pub use schema::*;
 
 use crate::error::CaseError;
@@ -62,37 +64,17 @@ impl Case {
         file: &str,
         overrides: &[(String, String)],
     ) -> Result<Case, CaseError> {
-        let mut tree: toml::Table = text.parse::<toml::Table>().map_err(|e| {
-            let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((1, 1));
-            CaseError::Syntax {
-                file: file.to_string(),
-                line,
-                column,
-                problem: one_line(e.message()),
-            }
-        })?;
+        let mut tree = parse_toml(text, file)?;
         for (key, value) in overrides {
             apply_override(&mut tree, key, value)
                 .map_err(|problem| CaseError::invalid(file, key.clone(), problem))?;
         }
-        let case: Case = serde_path_to_error::deserialize(toml::Value::Table(tree)).map_err(
-            |e: serde_path_to_error::Error<toml::de::Error>| {
-                let mut key = path_string(e.path());
-                let mut problem = one_line(e.inner().message());
-                // "missing field `x`" at path P: name the missing key itself, P.x.
-                if let Some(rest) = problem.strip_prefix("missing field `") {
-                    if let Some(name) = rest.strip_suffix('`') {
-                        key = if key == "(top level)" {
-                            name.to_string()
-                        } else {
-                            format!("{key}.{name}")
-                        };
-                        problem = "is required but missing".to_string();
-                    }
-                }
-                CaseError::invalid(file, key, problem)
-            },
-        )?;
+        Case::from_table(tree, file)
+    }
+
+    /// Reads the schema from a parsed TOML tree (overrides already applied) and validates it.
+    pub fn from_table(tree: toml::Table, file: &str) -> Result<Case, CaseError> {
+        let case: Case = deserialize(toml::Value::Table(tree), file)?;
         case.validate(file)?;
         Ok(case)
     }
@@ -127,6 +109,46 @@ impl Case {
             })
             .sum()
     }
+}
+
+/// Parses TOML text into a tree; a syntax error names the file, line and column.
+pub fn parse_toml(text: &str, file: &str) -> Result<toml::Table, CaseError> {
+    text.parse::<toml::Table>().map_err(|e| {
+        let (line, column) = e.span().map(|s| line_col(text, s.start)).unwrap_or((1, 1));
+        CaseError::Syntax {
+            file: file.to_string(),
+            line,
+            column,
+            problem: one_line(e.message()),
+        }
+    })
+}
+
+/// Reads `T` from a TOML value; an error names the file, the key path (from
+/// `serde_path_to_error`, a missing key by its own path) and the problem. The harness reads
+/// its own sections of a case file with it, so their messages read as the solver's.
+pub fn deserialize<T: serde::de::DeserializeOwned>(
+    value: toml::Value,
+    file: &str,
+) -> Result<T, CaseError> {
+    serde_path_to_error::deserialize(value).map_err(
+        |e: serde_path_to_error::Error<toml::de::Error>| {
+            let mut key = path_string(e.path());
+            let mut problem = one_line(e.inner().message());
+            // "missing field `x`" at path P: name the missing key itself, P.x.
+            if let Some(rest) = problem.strip_prefix("missing field `") {
+                if let Some(name) = rest.strip_suffix('`') {
+                    key = if key == "(top level)" {
+                        name.to_string()
+                    } else {
+                        format!("{key}.{name}")
+                    };
+                    problem = "is required but missing".to_string();
+                }
+            }
+            CaseError::invalid(file, key, problem)
+        },
+    )
 }
 
 fn one_line(s: &str) -> String {

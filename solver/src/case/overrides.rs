@@ -17,10 +17,24 @@ pub fn parse_override(s: &str) -> Result<(String, String), String> {
 /// TOML value when it parses (numbers, booleans, arrays, inline tables), else as a string.
 /// The key's parent must exist; the key itself may be new (then the schema decides).
 pub fn apply_override(tree: &mut toml::Table, key: &str, value: &str) -> Result<(), String> {
-    let parsed: toml::Value = match format!("v = {value}").parse::<toml::Table>() {
+    apply_override_value(tree, key, parse_value(value))
+}
+
+/// An override's value as TOML: parsed as a TOML value when it parses (numbers, booleans,
+/// arrays, inline tables), else a string.
+pub fn parse_value(value: &str) -> toml::Value {
+    match format!("v = {value}").parse::<toml::Table>() {
         Ok(mut t) => t.remove("v").expect("key v was just written"),
         Err(_) => toml::Value::String(value.to_string()),
-    };
+    }
+}
+
+/// Sets `key` (as in [`apply_override`]) to a TOML value.
+pub fn apply_override_value(
+    tree: &mut toml::Table,
+    key: &str,
+    parsed: toml::Value,
+) -> Result<(), String> {
     let segments = parse_key(key)?;
     let (last, parents) = segments.split_last().ok_or("empty key")?;
     set_in_table(tree, parents, last, parsed, key)

@@ -40,12 +40,6 @@ pub struct Case {
     /// Health checks that stop a run that blew up.
     #[serde(default)]
     pub health: Health,
-    /// Probes the harness records over time (`[[probes]]`).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub probes: Vec<super::probes::Probe>,
-    /// Checks the harness makes on the probes (`[[checks]]`).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub checks: Vec<super::probes::DeclaredCheck>,
 }
 
 /// The fluid domain box, m.

@@ -31,7 +31,6 @@ impl Case {
         self.check_time(file)?;
         self.check_physics(file)?;
         self.check_initial(file)?;
-        self.check_probes(file)?;
         positive(file, "health.density_band", self.health.density_band)?;
         non_negative(file, "health.domain_margin", self.health.domain_margin)
     }

@@ -3,6 +3,25 @@
 #![allow(dead_code)]
 
 use solver::case::Case;
+
+/// The top-level sections of a case file that the harness (`validation`) owns and the solver
+/// does not read (`validation::cases::file::HARNESS_KEYS`).
+const HARNESS_SECTIONS: [&str; 7] = [
+    "harness", "profiles", "levels", "variants", "derived", "probes", "checks",
+];
+
+/// One of the harness's case files (`validation/cases/`) as the solver reads it: its own
+/// sections dropped, `sets` applied.
+pub fn harness_case(text: &str, file: &str, sets: &[(String, String)]) -> Case {
+    let mut tree = solver::case::parse_toml(text, file).unwrap();
+    for key in HARNESS_SECTIONS {
+        tree.remove(key);
+    }
+    for (k, v) in sets {
+        solver::case::apply_override(&mut tree, k, v).unwrap();
+    }
+    Case::from_table(tree, file).unwrap()
+}
 use solver::scheme::Simulation;
 
 /// The bits of every fluid particle's position, velocity and density, in the particles'

@@ -1,82 +1,14 @@
 //! Dam breaks: the paper's wet-bed case (Section 3.1) against Stoker's solution, and the
 //! dry-bed column collapse against Martin & Moyce (1952) and Koshizuka & Oka (1996). Each is
-//! run with the paper's kernel and with the cubic spline and Wendland C2.
+//! run with the paper's kernel and with the cubic spline and Wendland C2 (the case files'
+//! variants).
 
-use super::{leak, set, Observer, Profile, Registered, Series};
+use super::{Observer, Series};
 use crate::metrics::{bore_position, depth_profile, rms_against, surge_front};
 use crate::results::{Check, CheckSpec, Expect};
 use crate::stoker::Stoker;
 use solver::case::Case;
 use solver::scheme::Simulation;
-
-const KERNELS: [(&str, &str); 3] = [
-    ("", "zhang2022"),
-    ("-cubic-spline", "cubic_spline"),
-    ("-wendland-c2", "wendland_c2"),
-];
-
-/// The dam-break cases, three kernels each.
-pub fn register() -> Vec<Registered> {
-    let mut out = Vec::new();
-    for (suffix, kernel) in KERNELS {
-        out.push(Registered {
-            name: leak(format!("dam-break-wet{suffix}")),
-            summary: leak(format!(
-                "paper Sec. 3.1 wet-bed dam break against Stoker's solution ({kernel} kernel)"
-            )),
-            file: "validation/cases/dam-break-wet.toml",
-            toml: include_str!("../../cases/dam-break-wet.toml"),
-            variant: vec![set("numerics.kernel", kernel)],
-            profile: wet_profile,
-            observer: |case| Box::new(WetDamBreak::new(case)),
-        });
-    }
-    for (suffix, kernel) in KERNELS {
-        out.push(Registered {
-            name: leak(format!("dam-break-dry{suffix}")),
-            summary: leak(format!(
-                "column collapse (n² = 2) surge front against Martin & Moyce and Koshizuka & Oka ({kernel} kernel)"
-            )),
-            file: "validation/cases/dam-break-dry.toml",
-            toml: include_str!("../../cases/dam-break-dry.toml"),
-            variant: vec![set("numerics.kernel", kernel)],
-            profile: dry_profile,
-            observer: |case| Box::new(DryDamBreak::new(case)),
-        });
-    }
-    out
-}
-
-/// quick: Δx = 1 cm, 1.5 m tank, adaptive step; standard: the paper's Δx and Δt in a 1.5 m
-/// tank (the bore is supersonic in the tail water, so nothing downstream of x ≈ 1 m can
-/// affect the flow before t = 0.47 s); paper: the full 9.55 m tank, 32,469 particles.
-fn wet_profile(p: Profile) -> Vec<(String, String)> {
-    let short = |dx: f64| {
-        vec![
-            set("numerics.dx", dx),
-            set("domain.max[0]", 1.5),
-            set("blocks[1].shape.max[0]", 1.5),
-        ]
-    };
-    match p {
-        Profile::Quick => {
-            let mut o = short(0.01);
-            o.push(set("time.step", "{ mode = \"adaptive\", cfl = 0.25 }"));
-            o
-        }
-        Profile::Standard => short(0.0036),
-        Profile::Paper => vec![],
-    }
-}
-
-/// quick: a/20 (800 particles); standard: a/50 (5,000); paper: a/100 (20,000).
-fn dry_profile(p: Profile) -> Vec<(String, String)> {
-    match p {
-        Profile::Quick => vec![set("numerics.dx", 0.146 / 20.0)],
-        Profile::Standard => vec![],
-        Profile::Paper => vec![set("numerics.dx", 0.146 / 100.0)],
-    }
-}
 
 /// Gate position, reservoir depth, tail-water depth of the paper's set-up, m.
 const GATE: f64 = 0.38;
@@ -108,7 +40,7 @@ pub struct WetDamBreak {
 }
 
 impl WetDamBreak {
-    fn new(case: &Case) -> Self {
+    pub(crate) fn new(case: &Case) -> Self {
         let g = -case.physics.gravity[1];
         let stoker = Stoker::new(H0, H1, g);
         WetDamBreak {
@@ -301,7 +233,7 @@ pub struct DryDamBreak {
 }
 
 impl DryDamBreak {
-    fn new(case: &Case) -> Self {
+    pub(crate) fn new(case: &Case) -> Self {
         let a = match &case.blocks[0].shape {
             solver::case::Shape::Rectangle { min, max } => max[0] - min[0],
             other => other.bounds().1[0] - other.bounds().0[0],

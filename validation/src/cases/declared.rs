@@ -1,13 +1,13 @@
 //! The probes and checks a case file declares (`[[probes]]`, `[[checks]]`; schema in
-//! `solver::case::probes`): sampled at every output time beside the case's own probes and
+//! [`crate::probes::spec`]): sampled at every output time beside the case's own probes and
 //! judged like the registered cases' checks. Reference curves from CSV files are read when
 //! the case is loaded, so a missing or malformed file is refused with its key before
 //! anything runs.
 
+use super::file::Loaded;
 use super::{Observer, Series};
+use crate::probes::spec::{Axis, CheckKind, DeclaredCheck, End, Probe, ProbeKind, Quantity};
 use crate::results::{Check, CheckSpec, Expect, ToleranceKind};
-use solver::case::probes::{Axis, CheckKind, DeclaredCheck, End, Probe, ProbeKind, Quantity};
-use solver::case::Case;
 use solver::error::CaseError;
 use solver::particles::V2;
 use solver::scheme::Simulation;
@@ -47,11 +47,12 @@ pub struct Declared {
 }
 
 impl Declared {
-    /// The declared probes and checks of `case` (from the file `file`; CSV paths are
+    /// The declared probes and checks of a loaded case (from the file `file`; CSV paths are
     /// relative to `dir`, and a case embedded in the binary, `dir` = None, cannot name one).
-    pub fn new(case: &Case, file: &str, dir: Option<&Path>) -> Result<Declared, CaseError> {
+    pub fn new(loaded: &Loaded, file: &str, dir: Option<&Path>) -> Result<Declared, CaseError> {
+        let (case, probes) = (&loaded.case, &loaded.sections.probes);
         let mut checks = Vec::new();
-        for (i, c) in case.checks.iter().enumerate() {
+        for (i, c) in loaded.sections.checks.iter().enumerate() {
             let curve = match (&c.file, &c.curve) {
                 (Some(f), _) => Some(read_curve(file, i, dir, f, c.columns.as_ref())?),
                 (None, Some(e)) => Some(Curve::Expression(solver::case::field::Curve::parse(
@@ -63,8 +64,7 @@ impl Declared {
             };
             checks.push((c.clone(), curve));
         }
-        let label_blocks = case
-            .probes
+        let label_blocks = probes
             .iter()
             .map(|p| match &p.label {
                 Some(l) => (0..case.blocks.len() as u16)
@@ -73,8 +73,7 @@ impl Declared {
                 None => Vec::new(),
             })
             .collect();
-        let phase = case
-            .probes
+        let phase = probes
             .iter()
             .map(|p| {
                 p.phase
@@ -84,7 +83,7 @@ impl Declared {
             })
             .collect();
         Ok(Declared {
-            probes: case.probes.clone(),
+            probes: probes.clone(),
             checks,
             label_blocks,
             phase,

@@ -12,9 +12,7 @@
 //! over T_a ([`crate::metrics::window::period_mean`]), and the whole curves are compared with
 //! the groups' mean (RMS over the run) against the groups' own spread.
 
-use super::{
-    body, body_shape, leak, set, unresolved_if_broken, Observer, Profile, Registered, Series,
-};
+use super::{body, body_shape, unresolved_if_broken, Observer, Series};
 use crate::metrics::plateau::span_within;
 use crate::metrics::window::period_mean;
 use crate::metrics::{interp, rms_against};
@@ -22,17 +20,9 @@ use crate::results::{CaseResult, Check, CheckSpec, Expect, Status};
 use solver::case::Case;
 use solver::scheme::Simulation;
 
-const CASE: &str = include_str!("../../cases/hysing-tc1.toml");
 const CURVES: &str =
     include_str!("../../../reference-data/hysing-tc1/tc1_all_groups_resampled_dt0.01.csv");
 const SUMMARY: &str = include_str!("../../../reference-data/hysing-tc1/tc1_all_levels_summary.csv");
-
-/// Resolutions: (level, quick Δx, standard Δx), m; R/Δx = 5, 10, 20 in the standard profile.
-pub const LEVELS: [(&str, f64, f64); 3] = [
-    ("coarse", 0.1, 0.05),
-    ("medium", 0.05, 0.025),
-    ("fine", 0.04, 0.0125),
-];
 
 /// The benchmark quantities: (check id, column of the summary file).
 const QUANTITIES: [(&str, &str, &str); 5] = [
@@ -99,34 +89,6 @@ fn group_curves(suffix: &str) -> Vec<Vec<f64>> {
     columns(|h| h.ends_with(suffix))
 }
 
-/// The Hysing cases: three resolutions with the paper's model, and the medium one with each
-/// other surface-tension model (see `scorecard`).
-pub fn register() -> Vec<Registered> {
-    let mut out = Vec::new();
-    for (k, (level, _, dx)) in LEVELS.iter().enumerate() {
-        out.push(Registered {
-            name: leak(format!("hysing-tc1-{level}")),
-            summary: leak(format!(
-                "Hysing et al. 2009 test case 1 rising bubble, {level} (Δx = {dx} m standard)"
-            )),
-            file: "validation/cases/hysing-tc1.toml",
-            toml: CASE,
-            variant: vec![],
-            profile: [level_profile::<0>, level_profile::<1>, level_profile::<2>][k],
-            observer: |c| Box::new(Hysing::new(c)),
-        });
-    }
-    out
-}
-
-fn level_profile<const K: usize>(p: Profile) -> Vec<(String, String)> {
-    let (_, quick, standard) = LEVELS[K];
-    match p {
-        Profile::Quick => vec![set("numerics.dx", quick), set("time.end", 0.5)],
-        _ => vec![set("numerics.dx", standard)],
-    }
-}
-
 /// The largest RMS of one group's curve about the groups' mean over `lo ≤ t ≤ hi`: the spread
 /// between the published codes, for a curve check's tolerance.
 fn group_spread(suffix: &str, t: &[f64], mean: &[f64], lo: f64, hi: f64) -> f64 {
@@ -161,7 +123,7 @@ pub struct Hysing {
 }
 
 impl Hysing {
-    fn new(case: &Case) -> Self {
+    pub(crate) fn new(case: &Case) -> Self {
         Hysing {
             gas: case.phase_index("gas").unwrap_or(1) as u8,
             reference: curves(),
@@ -486,7 +448,11 @@ mod tests {
     #[test]
     fn the_acoustic_period_is_that_of_the_box_and_the_liquid() {
         // c0 = (7 × 57142.857 Pa / 1000 kg/m³)^½ = 20 m/s across the 2 m height: 0.2 s.
-        let case = Case::from_toml_str(CASE, "hysing-tc1.toml", &[]).unwrap();
+        let case = crate::cases::find("hysing-tc1-medium")
+            .unwrap()
+            .load(crate::cases::Profile::Standard, &[])
+            .unwrap()
+            .case;
         assert!((acoustic_period(&case) - 0.2).abs() < 1e-12);
     }
 

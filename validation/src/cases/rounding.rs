@@ -8,61 +8,10 @@
 //! The paper-parameter square cases (`square-drop`, `square-bubble`) keep their own checks.
 
 use super::surface::{mean_pressure, sigma};
-use super::{body, body_shape, set, Observer, Profile, Registered, Series};
+use super::{body, body_shape, Observer, Series};
 use crate::results::{Check, CheckSpec, Expect};
 use solver::case::Case;
 use solver::scheme::Simulation;
-
-/// The registered cases; the body is phase 1 (the second `[[phases]]`) in both files.
-pub fn register() -> Vec<Registered> {
-    vec![
-        Registered {
-            name: "square-drop-in-fluid",
-            summary: "square drop in a fluid of equal density relaxing to a disk, consistent EOS (Morris 2000; Adami et al. 2010)",
-            file: "validation/cases/square-drop-in-fluid.toml",
-            toml: include_str!("../../cases/square-drop-in-fluid.toml"),
-            variant: vec![],
-            profile: drop_profile,
-            observer: |c| Box::new(Rounding::new(c, 1)),
-        },
-        Registered {
-            name: "square-bubble-consistent",
-            summary: "the paper's square bubble (Sec. 3.3, ratio 0.1) relaxing to a disk, consistent EOS",
-            file: "validation/cases/square-bubble-consistent.toml",
-            toml: include_str!("../../cases/square-bubble-consistent.toml"),
-            variant: vec![],
-            profile: bubble_profile,
-            observer: |c| Box::new(Rounding::new(c, 1)),
-        },
-        Registered {
-            name: "square-bubble-consistent-circle",
-            summary: "the paper's square bubble (Sec. 3.3, ratio 0.1) relaxing to a disk, consistent EOS, the local curve a circle instead of the quadratic of Eq. 12",
-            file: "validation/cases/square-bubble-consistent.toml",
-            toml: include_str!("../../cases/square-bubble-consistent.toml"),
-            variant: vec![set("physics.surface_tension.curve", "circle")],
-            profile: bubble_profile,
-            observer: |c| Box::new(Rounding::new(c, 1)),
-        },
-    ]
-}
-
-/// quick: Δx = 2.5 cm to 0.3 s; standard and paper: the file (Δx = 1.25 cm to 1 s).
-fn drop_profile(p: Profile) -> Vec<(String, String)> {
-    match p {
-        Profile::Quick => vec![set("numerics.dx", 0.025), set("time.end", 0.3)],
-        Profile::Standard | Profile::Paper => vec![],
-    }
-}
-
-/// quick: Δx = 1/16 m (the coarsest at which liquid lies beyond R + 3h and 3h from the
-/// walls, where the outside pressure is measured) to 0.5 s; standard and paper: the file
-/// (Δx = 0.05 m to 3 s).
-fn bubble_profile(p: Profile) -> Vec<(String, String)> {
-    match p {
-        Profile::Quick => vec![set("numerics.dx", 0.0625), set("time.end", 0.5)],
-        Profile::Standard | Profile::Paper => vec![],
-    }
-}
 
 /// Samples the body's contour circularity, integrity, area radius, pressure jump and the
 /// largest speed.
@@ -73,7 +22,7 @@ pub struct Rounding {
 }
 
 impl Rounding {
-    fn new(case: &Case, phase: u8) -> Rounding {
+    pub(crate) fn new(case: &Case, phase: u8) -> Rounding {
         Rounding {
             phase,
             sigma: sigma(case),

@@ -4,43 +4,10 @@
 //! built on a first moment of 0.78 settles about 30 % above hydrostatic), and with the
 //! kernel gradient correction (Bonet & Lok 1999) whether the correction removes it.
 
-use super::{leak, set, Observer, Profile, Registered, Series};
+use super::{Observer, Series};
 use crate::results::{Check, CheckSpec, Expect};
 use solver::case::Case;
 use solver::scheme::Simulation;
-
-/// The tank's variants: (name suffix, kernel, η).
-const KERNELS: [(&str, &str, f64); 2] = [
-    ("", "wendland_c2", 1.5),
-    ("-zhang2022-kernel", "zhang2022", 1.3),
-];
-
-/// The registered still tanks.
-pub fn register() -> Vec<Registered> {
-    KERNELS
-        .iter()
-        .map(|&(suffix, kernel, eta)| Registered {
-            name: leak(format!("still-tank{suffix}")),
-            summary: leak(format!(
-                "still water in a walled tank, pressure against hydrostatics ({kernel} kernel, h/Δx = {eta})"
-            )),
-            file: "validation/cases/hydrostatic-tank.toml",
-            toml: include_str!("../../cases/hydrostatic-tank.toml"),
-            variant: vec![set("numerics.kernel", kernel), set("numerics.eta", eta)],
-            profile,
-            observer: |case| Box::new(StillTank::new(case)),
-        })
-        .collect()
-}
-
-/// quick: Δx = 2 cm for 1 s; standard: the file's Δx = 1 cm for 3 s; paper: Δx = 5 mm.
-fn profile(p: Profile) -> Vec<(String, String)> {
-    match p {
-        Profile::Quick => vec![set("numerics.dx", 0.02), set("time.end", 1.0)],
-        Profile::Standard => vec![],
-        Profile::Paper => vec![set("numerics.dx", 0.005)],
-    }
-}
 
 /// Samples the mean of p/(ρ0 g d) over the tank's interior and the largest speed.
 pub struct StillTank {

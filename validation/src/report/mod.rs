@@ -20,8 +20,11 @@ use std::path::Path;
 ///
 /// Cases appear in registry order, then any others (custom case files) by name.
 pub fn write(dir: &Path, results: &[CaseResult]) -> std::io::Result<()> {
-    let mut order: Vec<&str> = crate::cases::registry().iter().map(|r| r.name).collect();
-    order.extend(crate::cases::derived().iter().map(|d| d.name));
+    let mut order: Vec<&str> = crate::cases::registry()
+        .iter()
+        .map(|r| r.name.as_str())
+        .collect();
+    order.extend(crate::cases::derived().iter().map(|d| d.name.as_str()));
     let mut results = results.to_vec();
     results.sort_by_key(|r| {
         (
@@ -304,7 +307,7 @@ mod tests {
         assert_eq!(group_of("hysing-tc1-convergence"), 3);
         for d in crate::cases::derived() {
             assert!(
-                group_of(d.name) == 3 || d.name.contains("-sweep"),
+                group_of(&d.name) == 3 || d.name.contains("-sweep"),
                 "{}",
                 d.name
             );

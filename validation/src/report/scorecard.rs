@@ -4,11 +4,37 @@ use super::html::{case_status, esc, num, page_head};
 use crate::results::{CaseResult, Status, ToleranceKind};
 use std::fmt::Write;
 
+/// The scorecard's tests: (row label, the case that runs it with the paper's model). Each
+/// other model runs it as `<case>-<model>`, a variant in the case's file. The square cases
+/// use Wendland C2, which the CSF models need.
+const TESTS: [(&str, &str); 5] = [
+    ("Laplace drop (medium)", "laplace-drop-medium"),
+    ("square drop (Wendland C2)", "square-drop-wendland-c2"),
+    ("square bubble (Wendland C2)", "square-bubble-wendland-c2"),
+    ("Hysing test case 1 (medium)", "hysing-tc1-medium"),
+    ("rising bubble, ratio 0.11", "rising-bubble-0.11"),
+];
+
+/// Surface-tension models run beside the paper's on the scorecard's tests.
+pub const OTHER_MODELS: [&str; 2] = ["morris2000", "adami2010"];
+
+/// The scorecard: (test, (model, the run of it)), the paper's model first.
+pub fn scorecard() -> Vec<(&'static str, Vec<(&'static str, String)>)> {
+    TESTS
+        .iter()
+        .map(|&(test, base)| {
+            let mut v = vec![("zhang2022", base.to_string())];
+            v.extend(OTHER_MODELS.iter().map(|m| (*m, format!("{base}-{m}"))));
+            (test, v)
+        })
+        .collect()
+}
+
 /// Whether a case is one of the scorecard's runs.
 pub fn in_scorecard(case: &str) -> bool {
-    crate::cases::scorecard()
+    scorecard()
         .iter()
-        .any(|(_, runs)| runs.iter().any(|(_, n)| *n == case))
+        .any(|(_, runs)| runs.iter().any(|(_, n)| n == case))
 }
 
 /// Error of a check as text: relative to a non-zero reference, else the value.
@@ -26,7 +52,7 @@ fn check_error(k: &crate::results::Check) -> String {
 /// The scorecard page: each surface-tension model (columns) on each test (rows): whether it
 /// ran stably, every check's error and pass or fail, and the cost.
 pub fn page(results: &[CaseResult]) -> String {
-    let card = crate::cases::scorecard();
+    let card = scorecard();
     let models: Vec<&str> = card
         .first()
         .map(|(_, r)| r.iter().map(|(m, _)| *m).collect())

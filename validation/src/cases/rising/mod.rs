@@ -18,10 +18,7 @@ mod sweep;
 
 pub use sweep::{sweep_a, sweep_b};
 
-use super::{
-    block_integrity, body, body_shape, leak, set, unresolved_if_broken, Observer, Profile,
-    Registered, Series,
-};
+use super::{block_integrity, body, body_shape, unresolved_if_broken, Observer, Series};
 use crate::results::{CaseResult, Check, CheckSpec, Expect, Status};
 use solver::case::Case;
 use solver::particles::V2;
@@ -29,11 +26,6 @@ use solver::scheme::Simulation;
 use solver::surface::Interface;
 use summary::summarise;
 
-const CASE_A: &str = include_str!("../../../cases/rising-bubble.toml");
-const CASE_B: &str = include_str!("../../../cases/bubble-pair.toml");
-
-/// Density ratios ρ_g/ρ_f of case A (Table 3).
-pub const RATIOS_A: [f64; 5] = [0.11, 0.22, 0.33, 0.44, 0.55];
 /// Density ratios of case B (Section 4.2: 0.11-0.44).
 pub const RATIOS_B: [f64; 4] = [0.11, 0.22, 0.33, 0.44];
 
@@ -62,236 +54,6 @@ const SMOOTH: f64 = 1.0;
 const TEXT: &str = "assumed: the paper gives this claim in its text only (figures not available) and no spread; the tolerance was fixed before the first run";
 const ONE_SIDED: &str =
     "one-sided claim from the paper's text (figures not available): no tolerance beyond it";
-
-/// Name of a case-A run.
-pub fn name_a(ratio: f64, buoyancy: bool) -> &'static str {
-    leak(format!(
-        "rising-bubble-{ratio:.2}{}",
-        if buoyancy { "-buoyancy" } else { "" }
-    ))
-}
-
-/// Name of a case-B run.
-pub fn name_b(ratio: f64, buoyancy: bool) -> &'static str {
-    leak(format!(
-        "bubble-pair-{ratio:.2}{}",
-        if buoyancy { "-buoyancy" } else { "" }
-    ))
-}
-
-/// Sound speeds of the weakly compressible variants in the liquid, m/s: (case A, case B).
-/// Both phases share the reference pressure p_r = ρ_f c0²/γ (so the gas's sound speed is
-/// c0 (ρ_f/ρ_g)^½). The rule, written in the case files: c0 ≥ 10 × the largest flow speed
-/// of the run (its `mach_number` check: case B's bubbles reach 5.3 m/s, 0.105 × 50 m/s, so
-/// case B takes 60 m/s) and p0 = 3.92 Pa above the capillary pressure σ/R = 1.44 Pa. The
-/// hydrostatic column then compresses the liquid at the floor by at most 2.9 % in case A's
-/// 8 m bed and 2.6 % in case B's 10 m bed (the exact column,
-/// [`solver::eos::Tait::hydrostatic_pressure`]), instead of about 100 %.
-pub const WC_SOUND_SPEED: (f64, f64) = (50.0, 60.0);
-
-/// The density ratios with a weakly compressible variant: the ones the paper gives values
-/// for first (A3: 40.7 % at 0.11; B2 at 0.11). Each costs about three times its
-/// paper-parameter run (the time step follows the gas's sound speed).
-const WC_RATIO: f64 = 0.11;
-
-/// Monaghan's α of the weakly compressible variants: the value they were measured with
-/// (subsonic flow; at c0 = 50-60 m/s it gives about the artificial viscosity α c h/8 that
-/// the paper-parameter runs get from α = 1 at their sound speeds of 2.6-21 m/s).
-const WC_ARTIFICIAL_VISCOSITY: f64 = 0.1;
-
-/// The overrides that make a case's weakly compressible variant with liquid sound speed
-/// `c0` ([`WC_SOUND_SPEED`]), for the liquid of both case files (ρ_f = 1 kg/m³, γ = 7; the
-/// registry test `a_coarse_level_has_twice_the_spacing_and_the_variant_its_sound_speed`
-/// reads c0 back from the loaded case).
-fn weakly_compressible(c0: f64) -> Vec<(String, String)> {
-    let gamma = 7.0;
-    let p_r = 1.0 * c0 * c0 / gamma;
-    vec![
-        set("phases[0].eos.p_r", p_r),
-        set("phases[1].eos.p_r", p_r),
-        set("numerics.artificial_viscosity", WC_ARTIFICIAL_VISCOSITY),
-    ]
-}
-
-/// The rising-bubble cases: every ratio without explicit buoyancy, and ratio 0.11 with it;
-/// each also at twice the particle spacing (`-coarse`); every ratio without explicit
-/// buoyancy also at half the spacing (`-fine`, the level whose verdicts the claims and the
-/// sweeps take); ratio 0.11 (cases A and B proper) also weakly compressible (`-wc`).
-pub fn register() -> Vec<Registered> {
-    let mut out = Vec::new();
-    for (r, buoyancy) in paper_runs() {
-        let mut coarse = r.clone();
-        coarse.name = leak(coarse_name(r.name));
-        coarse.summary = leak(format!("{}; twice the particle spacing", r.summary));
-        coarse.profile = profile_coarse;
-        let (a, b) = (name_a(WC_RATIO, false), name_b(WC_RATIO, false));
-        let c0 = match r.name {
-            n if n == a => Some(WC_SOUND_SPEED.0),
-            n if n == b => Some(WC_SOUND_SPEED.1),
-            _ => None,
-        };
-        // Every ratio without explicit buoyancy: the runs the claims and the sweeps rest on.
-        let proper = r.name == a || r.name == b;
-        let fine = (!buoyancy).then(|| {
-            let mut fine = r.clone();
-            fine.name = leak(fine_name(r.name));
-            fine.summary = leak(format!("{}; half the particle spacing", r.summary));
-            fine.profile = if proper {
-                profile_fine
-            } else {
-                profile_fine_sweep
-            };
-            fine
-        });
-        let wc = c0.map(|c0| {
-            let mut wc = r.clone();
-            wc.name = leak(format!("{}-wc", r.name));
-            wc.summary = leak(format!(
-                "{}; weakly compressible (c0 = {c0} m/s)",
-                r.summary
-            ));
-            wc.variant.extend(weakly_compressible(c0));
-            wc
-        });
-        out.extend(fine);
-        out.push(r);
-        out.push(coarse);
-        out.extend(wc);
-    }
-    out
-}
-
-/// The name of a run's (or a sweep's) level at twice the particle spacing.
-pub fn coarse_name(name: &str) -> String {
-    format!("{name}-coarse")
-}
-
-/// The name of a run's (or a sweep's) level at half the particle spacing.
-pub fn fine_name(name: &str) -> String {
-    format!("{name}-fine")
-}
-
-/// The names of the paper-parameter runs of both cases and of their other levels (the runs
-/// the standard profile runs as ensembles, [`crate::cases::default_members`]).
-pub fn paper_run_names() -> Vec<&'static str> {
-    paper_runs()
-        .iter()
-        .flat_map(|(r, buoyancy)| {
-            let fine = (!buoyancy).then(|| leak(fine_name(r.name)));
-            [r.name, leak(coarse_name(r.name))].into_iter().chain(fine)
-        })
-        .collect()
-}
-
-/// The paper-parameter runs of both cases at the profile's spacing, each with whether it has
-/// the explicit buoyancy of Eq. 6.
-fn paper_runs() -> Vec<(Registered, bool)> {
-    let a = (
-        "paper Sec. 4.1 case A: one bubble rising",
-        "validation/cases/rising-bubble.toml",
-        CASE_A,
-        name_a as fn(f64, bool) -> &'static str,
-        &RATIOS_A[..],
-    );
-    let b = (
-        "paper Sec. 4.2 case B: two bubbles rising and merging",
-        "validation/cases/bubble-pair.toml",
-        CASE_B,
-        name_b as fn(f64, bool) -> &'static str,
-        &RATIOS_B[..],
-    );
-    let mut out = Vec::new();
-    for (what, file, toml, name, ratios) in [a, b] {
-        for (k, &r) in ratios.iter().enumerate() {
-            for buoyancy in [false, true] {
-                if buoyancy && k > 0 {
-                    continue;
-                }
-                let mut variant = vec![set("phases[1].rho0", r)];
-                if buoyancy {
-                    variant.push(set("physics.explicit_buoyancy", "{ liquid = \"liquid\" }"));
-                }
-                let run = Registered {
-                    name: name(r, buoyancy),
-                    summary: leak(format!(
-                        "{what}, ρ_g/ρ_f = {r}{}",
-                        if buoyancy {
-                            ", explicit buoyancy (Eq. 6) on"
-                        } else {
-                            ""
-                        }
-                    )),
-                    file,
-                    toml,
-                    variant,
-                    profile,
-                    observer: |c| Box::new(Rising::new(c)),
-                };
-                out.push((run, buoyancy));
-            }
-        }
-    }
-    out
-}
-
-/// quick: Δx = 0.2 m for 2 s (runs, checks mostly unreached); standard: Δx = 0.1 m, adaptive
-/// step, until the bubble reaches the top (at most the paper's 125 s); paper: Δx = 0.025 m,
-/// Δt = 5e-5 s, to the top or 125 s (case A 24,336 + 1,264 particles, the paper 24,273 + 1,083;
-/// case B 29,472 + 2,528, the paper 29,346 + 2,166). A particle is lost once it passes the
-/// first layer of wall particles, Δx/2 beyond the wall face.
-fn profile(p: Profile) -> Vec<(String, String)> {
-    profile_at(p, 1.0)
-}
-
-/// [`profile`] at twice the particle spacing (the paper profile's fixed step doubled too).
-fn profile_coarse(p: Profile) -> Vec<(String, String)> {
-    profile_at(p, 2.0)
-}
-
-/// [`profile`] at half the particle spacing: Δx = 0.05 m in the standard profile (20
-/// particles across the 1-m bubble), 0.0125 m in the paper profile; in the quick profile
-/// Δx = 0.1 m for 0.3 s (the runs and the claims' three levels, little of the physics).
-fn profile_fine(p: Profile) -> Vec<(String, String)> {
-    profile_half(p, 0.3)
-}
-
-/// [`profile_fine`] for the fine levels of the other ratios, which only the sweeps and the
-/// claims at ratios 0.44 and 0.55 read: in the quick profile for 0.1 s.
-fn profile_fine_sweep(p: Profile) -> Vec<(String, String)> {
-    profile_half(p, 0.1)
-}
-
-/// [`profile`] at half the spacing, the quick profile's run ending at `quick_end`, s.
-fn profile_half(p: Profile, quick_end: f64) -> Vec<(String, String)> {
-    let mut v = profile_at(p, 0.5);
-    if p == Profile::Quick {
-        v.push(set("time.end", quick_end));
-    }
-    v
-}
-
-/// [`profile`] with the spacing multiplied by `scale`.
-fn profile_at(p: Profile, scale: f64) -> Vec<(String, String)> {
-    let (dx, end) = match p {
-        Profile::Quick => (0.2, 2.0),
-        Profile::Standard => (0.1, 125.0),
-        Profile::Paper => (0.025, 125.0),
-    };
-    let dx = dx * scale;
-    let mut v = vec![
-        set("numerics.dx", dx),
-        set("health.domain_margin", 0.5 * dx),
-        set("time.end", end),
-        set("time.output_interval", 0.1),
-    ];
-    if p == Profile::Paper {
-        v.push(set(
-            "time.step",
-            format!("{{ mode = \"fixed\", dt = {:e} }}", 5.0e-5 * scale),
-        ));
-    }
-    v
-}
 
 /// A group of particles probed together.
 #[derive(Clone)]
@@ -322,7 +84,7 @@ pub struct Rising {
 const PROBES: [&str; 7] = ["vy", "rho", "fs", "kappa", "power", "h", "y"];
 
 impl Rising {
-    fn new(case: &Case) -> Self {
+    pub(crate) fn new(case: &Case) -> Self {
         let liquid = case.phase_index(&case.blocks[0].phase).unwrap_or(0) as u8;
         let gas = 1 - liquid;
         let mut groups = vec![

@@ -1,10 +1,12 @@
-//! Probes and checks a case file declares (`[[probes]]`, `[[checks]]`): what the harness
-//! records over time and what it compares with a reference. The solver reads and checks the
-//! keys (every error names the key); the harness (`validation`) samples and judges them.
+//! The schema of the probes and checks a case file declares (`[[probes]]`, `[[checks]]`): what
+//! the harness records over time and what it compares with a reference, and their checks
+//! against the case (every error names the file, the key and the problem). Sampling is
+//! `crate::cases::declared`, which judges them too.
 
-use super::Case;
-use crate::error::{finite, non_negative, CaseError};
+use crate::results::ToleranceKind as Tolerance;
 use serde::{Deserialize, Serialize};
+use solver::case::Case;
+use solver::error::{finite, non_negative, CaseError};
 
 /// A quantity of the fluid at a point.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -119,20 +121,6 @@ impl Probe {
     }
 }
 
-/// How a tolerance is applied (the harness's checks use this type too).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Tolerance {
-    /// |value − reference| ≤ tolerance.
-    Abs,
-    /// |value − reference| ≤ tolerance · |reference|.
-    Rel,
-    /// value ≥ reference − tolerance (a one-sided claim such as "more than 0.3 m/s").
-    AtLeast,
-    /// value ≤ reference + tolerance (a one-sided claim such as "less than 0.03 m/s").
-    AtMost,
-}
-
 /// What value of a probe's series a check judges.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -216,113 +204,111 @@ fn dash() -> String {
 
 type Checked = Result<(), CaseError>;
 
-impl Case {
-    /// The declared probes and checks: unique names, the keys each kind needs (and no
-    /// others), selections that exist, checks on declared columns.
-    pub(crate) fn check_probes(&self, file: &str) -> Checked {
-        for (i, p) in self.probes.iter().enumerate() {
-            self.check_probe(file, i, p)?;
-        }
-        let columns: Vec<String> = self.probes.iter().flat_map(Probe::columns).collect();
-        for (i, c) in self.checks.iter().enumerate() {
-            check_one(file, i, c, &columns)?;
-        }
-        Ok(())
+/// The declared probes and checks of `case` (from `file`): unique names, the keys each kind
+/// needs (and no others), selections that exist, checks on declared columns.
+pub fn validate(case: &Case, probes: &[Probe], checks: &[DeclaredCheck], file: &str) -> Checked {
+    for (i, p) in probes.iter().enumerate() {
+        check_probe(case, probes, file, i, p)?;
     }
+    let columns: Vec<String> = probes.iter().flat_map(Probe::columns).collect();
+    for (i, c) in checks.iter().enumerate() {
+        check_one(file, i, c, &columns)?;
+    }
+    Ok(())
+}
 
-    fn check_probe(&self, file: &str, i: usize, p: &Probe) -> Checked {
-        let key = |k: &str| format!("probes[{i}].{k}");
-        let name_ok = !p.name.is_empty()
-            && p.name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
-        if !name_ok {
+fn check_probe(case: &Case, probes: &[Probe], file: &str, i: usize, p: &Probe) -> Checked {
+    let key = |k: &str| format!("probes[{i}].{k}");
+    let name_ok = !p.name.is_empty()
+        && p.name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    if !name_ok {
+        return bad(
+            file,
+            &key("name"),
+            format!("must be letters, digits, `_` or `-`, got {:?}", p.name),
+        );
+    }
+    if probes[..i].iter().any(|q| q.name == p.name) {
+        return bad(
+            file,
+            &key("name"),
+            format!("{:?} is declared twice", p.name),
+        );
+    }
+    let field = p.kind == ProbeKind::Field;
+    let front = p.kind == ProbeKind::Front;
+    for (k, given, wanted) in [
+        ("phase", p.phase.is_some(), !field),
+        ("label", p.label.is_some(), !field),
+        ("quantity", p.quantity.is_some(), field),
+        ("point", p.point.is_some(), field),
+        ("axis", p.axis.is_some(), front),
+        ("end", p.end.is_some(), front),
+    ] {
+        if given && !wanted {
             return bad(
                 file,
-                &key("name"),
-                format!("must be letters, digits, `_` or `-`, got {:?}", p.name),
+                &key(k),
+                format!("is not a key of a {:?} probe", p.kind),
             );
         }
-        if self.probes[..i].iter().any(|q| q.name == p.name) {
+    }
+    for (k, missing) in [
+        ("quantity", field && p.quantity.is_none()),
+        ("point", field && p.point.is_none()),
+        ("axis", front && p.axis.is_none()),
+    ] {
+        if missing {
             return bad(
                 file,
-                &key("name"),
-                format!("{:?} is declared twice", p.name),
+                &key(k),
+                format!("is required by a {:?} probe", p.kind),
             );
         }
-        let field = p.kind == ProbeKind::Field;
-        let front = p.kind == ProbeKind::Front;
-        for (k, given, wanted) in [
-            ("phase", p.phase.is_some(), !field),
-            ("label", p.label.is_some(), !field),
-            ("quantity", p.quantity.is_some(), field),
-            ("point", p.point.is_some(), field),
-            ("axis", p.axis.is_some(), front),
-            ("end", p.end.is_some(), front),
-        ] {
-            if given && !wanted {
-                return bad(
-                    file,
-                    &key(k),
-                    format!("is not a key of a {:?} probe", p.kind),
-                );
-            }
-        }
-        for (k, missing) in [
-            ("quantity", field && p.quantity.is_none()),
-            ("point", field && p.point.is_none()),
-            ("axis", front && p.axis.is_none()),
-        ] {
-            if missing {
-                return bad(
-                    file,
-                    &key(k),
-                    format!("is required by a {:?} probe", p.kind),
-                );
-            }
-        }
-        if let Some(point) = &p.point {
-            for (k, x) in point.iter().enumerate() {
-                finite(file, &key(&format!("point[{k}]")), *x)?;
-            }
-        }
-        self.check_selection(file, i, p)
     }
+    if let Some(point) = &p.point {
+        for (k, x) in point.iter().enumerate() {
+            finite(file, &key(&format!("point[{k}]")), *x)?;
+        }
+    }
+    check_selection(case, file, i, p)
+}
 
-    fn check_selection(&self, file: &str, i: usize, p: &Probe) -> Checked {
-        if p.phase.is_some() && p.label.is_some() {
+fn check_selection(case: &Case, file: &str, i: usize, p: &Probe) -> Checked {
+    if p.phase.is_some() && p.label.is_some() {
+        return bad(
+            file,
+            &format!("probes[{i}].label"),
+            "give a phase or a label, not both".into(),
+        );
+    }
+    if let Some(ph) = &p.phase {
+        if case.phase_index(ph).is_none() {
+            let names: Vec<&str> = case.phases.iter().map(|p| p.name.as_str()).collect();
+            return bad(
+                file,
+                &format!("probes[{i}].phase"),
+                format!("unknown phase {ph:?}; the phases are {names:?}"),
+            );
+        }
+    }
+    if let Some(l) = &p.label {
+        if !case.blocks.iter().any(|b| b.label.as_deref() == Some(l)) {
+            let labels: Vec<&str> = case
+                .blocks
+                .iter()
+                .filter_map(|b| b.label.as_deref())
+                .collect();
             return bad(
                 file,
                 &format!("probes[{i}].label"),
-                "give a phase or a label, not both".into(),
+                format!("no block has the label {l:?}; the labels are {labels:?}"),
             );
         }
-        if let Some(ph) = &p.phase {
-            if self.phase_index(ph).is_none() {
-                let names: Vec<&str> = self.phases.iter().map(|p| p.name.as_str()).collect();
-                return bad(
-                    file,
-                    &format!("probes[{i}].phase"),
-                    format!("unknown phase {ph:?}; the phases are {names:?}"),
-                );
-            }
-        }
-        if let Some(l) = &p.label {
-            if !self.blocks.iter().any(|b| b.label.as_deref() == Some(l)) {
-                let labels: Vec<&str> = self
-                    .blocks
-                    .iter()
-                    .filter_map(|b| b.label.as_deref())
-                    .collect();
-                return bad(
-                    file,
-                    &format!("probes[{i}].label"),
-                    format!("no block has the label {l:?}; the labels are {labels:?}"),
-                );
-            }
-        }
-        Ok(())
     }
+    Ok(())
 }
 
 fn check_one(file: &str, i: usize, c: &DeclaredCheck, columns: &[String]) -> Checked {
@@ -409,7 +395,7 @@ fn check_one(file: &str, i: usize, c: &DeclaredCheck, columns: &[String]) -> Che
                 )
             }
             (None, Some(e)) => {
-                super::field::Curve::parse(file, &key("curve"), e)?;
+                solver::case::field::Curve::parse(file, &key("curve"), e)?;
             }
             (Some(_), None) => {}
         }
@@ -430,5 +416,5 @@ fn check_one(file: &str, i: usize, c: &DeclaredCheck, columns: &[String]) -> Che
 }
 
 fn bad(file: &str, key: &str, problem: String) -> Checked {
-    Err(CaseError::invalid(file, key.to_string(), problem))
+    Err(CaseError::invalid(file, key, problem))
 }
