@@ -11,6 +11,13 @@ pub type V2 = Vector2<f64>;
 /// Symmetric 2x2 tensor stored as [xx, xy, yy].
 pub type Sym2 = [f64; 3];
 
+/// L g for a symmetric L = [xx, xy, yy] (the kernel gradient correction applied to a
+/// gradient).
+#[inline(always)]
+pub fn sym2_times(l: &Sym2, g: V2) -> V2 {
+    V2::new(l[0].mul_add(g.x, l[1] * g.y), l[1].mul_add(g.x, l[2] * g.y))
+}
+
 /// Fluid particles of every phase. Columns are kept in cell order: [`Fluid::permute`]
 /// reorders the state columns together (the derived ones are recomputed after it), and `id`
 /// keeps each particle's identity.

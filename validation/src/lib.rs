@@ -1,18 +1,17 @@
-//! The validation harness: case registry, probes and metrics, checks against
-//! `reference-data/`, the results contract and the report. The `validation` binary is its
-//! command-line front end.
+//! The validation harness, a folder per stage of its pipeline: the registry of case files
+//! ([`cases`]) → what each family of runs samples and judges ([`observers`]) → measures on
+//! the particles ([`probes`]) and on series ([`metrics`]) → reference solutions and data
+//! ([`mod@reference`]) → verdicts from checks, claims, studies and ensembles ([`judge`]) →
+//! running a case ([`runner`]) → the results contract ([`results`]) → the report
+//! ([`report`]). The `validation` binary is its command-line front end (`cli`).
 #![deny(missing_docs)]
 
 pub mod cases;
-pub mod claims;
-pub mod compare;
-pub mod convergence;
-pub mod ensemble;
+pub mod judge;
 pub mod metrics;
-pub mod plots;
+pub mod observers;
 pub mod probes;
+pub mod reference;
 pub mod report;
 pub mod results;
 pub mod runner;
-pub mod stoker;
-pub mod vtk;

@@ -23,6 +23,23 @@ pub enum ToleranceKind {
     AtMost,
 }
 
+/// Probes over time, as a table with `t` first.
+#[derive(Debug, Clone, Default)]
+pub struct Series {
+    /// Column names, `t` first.
+    pub columns: Vec<String>,
+    /// Rows of values.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Series {
+    /// The column named `name`.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let k = self.columns.iter().position(|c| c == name)?;
+        Some(self.rows.iter().map(|r| r[k]).collect())
+    }
+}
+
 /// One metric compared with its reference.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Check {
@@ -57,7 +74,7 @@ pub struct Check {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub unresolved: Option<String>,
     /// The values of an ensemble's members (member 0, the unperturbed run, first), when the
-    /// case ran as one ([`crate::ensemble`]); `value` and `pass` are member 0's.
+    /// case ran as one ([`crate::judge::ensemble`]); `value` and `pass` are member 0's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ensemble: Option<Spread>,
     /// Why the check is inconclusive: the ensemble's members disagree on its verdict. Then
@@ -248,6 +265,20 @@ pub enum Status {
     Error,
 }
 
+impl Status {
+    /// Its name as results and reports write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Pass => "pass",
+            Status::Fail => "fail",
+            Status::Unresolved => "unresolved",
+            Status::Inconclusive => "inconclusive",
+            Status::Diverged => "diverged",
+            Status::Error => "error",
+        }
+    }
+}
+
 /// Where and why a run blew up.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Divergence {
@@ -323,6 +354,35 @@ pub struct CaseResult {
 }
 
 impl CaseResult {
+    /// A result of `case` in `profile` with `status` and nothing measured (no particles, no
+    /// steps, no checks), for a case that could not start and for tests.
+    pub fn empty(case: &str, profile: &str, status: Status) -> CaseResult {
+        CaseResult {
+            case: case.to_string(),
+            profile: profile.to_string(),
+            status,
+            particles: 0,
+            steps: 0,
+            sim_time: 0.0,
+            wall_seconds: 0.0,
+            particle_steps_per_second: 0.0,
+            force_passes_per_step: 0,
+            neighbours_per_particle: 0.0,
+            neighbour_rebuilds: 0,
+            stage_seconds: None,
+            threads: 1,
+            git_commit: String::new(),
+            kernel: String::new(),
+            dx: 0.0,
+            dt_governing: std::collections::BTreeMap::new(),
+            dt_range: [0.0, 0.0],
+            checks: Vec::new(),
+            divergence: None,
+            error: None,
+            extra: serde_json::Value::Null,
+        }
+    }
+
     /// Whether the run reached its end with nothing to judge: `pass` because it declares no
     /// checks, not because any held.
     pub fn judged_nothing(&self) -> bool {
@@ -374,6 +434,33 @@ pub fn read_results(dir: &Path) -> std::io::Result<Vec<CaseResult>> {
         }
     }
     Ok(out)
+}
+
+/// Number formatting for tables: 4 significant digits.
+pub fn num(v: f64) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-3..1e5).contains(&a) {
+        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
+        format!("{v:.digits$}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+/// A number as short text: [`num`] with trailing zeros dropped (0.1, not 0.1000).
+pub fn short(v: f64) -> String {
+    let t = num(v);
+    if t.contains('.') && !t.contains('e') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    }
 }
 
 #[cfg(test)]

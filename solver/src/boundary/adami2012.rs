@@ -111,7 +111,7 @@ pub fn add_strain_rate<K: Kernel>(
         let rij = periodic.image(xi - walls.pos[w]);
         let mut gw = rij * K::grad_factor_at(rij.norm(), &si);
         if let Some(l) = l {
-            gw = crate::scheme::kernel_correction::apply(l, gw);
+            gw = crate::particles::sym2_times(l, gw);
         }
         let (vol, vji) = (walls.volume[w], walls.ghost_vel[w] - vi);
         let d = vji.dot(&gw);
@@ -178,7 +178,7 @@ pub fn add_forces<K: Kernel>(
         let fw = K::grad_factor_at(r2.sqrt(), &sci);
         let mut gw = riw * fw;
         if let Some(l) = &me.correction {
-            gw = crate::scheme::kernel_correction::apply(l, gw);
+            gw = crate::particles::sym2_times(l, gw);
         }
         let rhow = walls.rho[me.phase as usize * nw + w];
         let vw = walls.volume[w];

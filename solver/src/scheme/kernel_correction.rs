@@ -138,11 +138,8 @@ pub fn inverse(m: Sym2) -> Option<Sym2> {
     (det > 1e-6 * tr * tr).then(|| [m[2] / det, -m[1] / det, m[0] / det])
 }
 
-/// L g for the symmetric L = [xx, xy, yy].
-#[inline(always)]
-pub fn apply(l: &Sym2, g: V2) -> V2 {
-    V2::new(l[0].mul_add(g.x, l[1] * g.y), l[1].mul_add(g.x, l[2] * g.y))
-}
+/// L g for the symmetric L = [xx, xy, yy] ([`crate::particles::sym2_times`]).
+pub use crate::particles::sym2_times as apply;
 
 #[cfg(test)]
 mod tests {

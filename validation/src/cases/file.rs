@@ -284,10 +284,10 @@ pub struct DerivedSpec {
 #[serde(rename_all = "snake_case")]
 pub enum DerivedKind {
     /// Relative changes of the checks over resolutions: observed order and GCI
-    /// (`crate::convergence::derive`).
+    /// (`crate::judge::convergence::derive`).
     Convergence,
     /// The checks' errors against their references and their observed orders
-    /// (`crate::convergence::derive_errors`).
+    /// (`crate::judge::convergence::derive_errors`).
     Errors,
     /// Hysing's three levels: orders, GCI, and the finest run against the benchmark.
     Hysing,
@@ -337,6 +337,19 @@ pub struct Loaded {
     pub case: Case,
     /// The harness's sections (probes, checks and the rest).
     pub sections: Sections,
+}
+
+impl Loaded {
+    /// The probes and checks the file declares, with their reference curves read (CSV paths
+    /// relative to `dir`; none for a file embedded in the binary).
+    pub fn declared(
+        &self,
+        file: &str,
+        dir: Option<&std::path::Path>,
+    ) -> Result<crate::observers::declared::Declared, CaseError> {
+        let s = &self.sections;
+        crate::observers::declared::Declared::new(&self.case, &s.probes, &s.checks, file, dir)
+    }
 }
 
 /// Loads `text` with `overrides`: the solver's case, then the declared probes and checks

@@ -2,8 +2,9 @@
 //! variants at theirs), with their overrides resolved per profile, their observer and
 //! ensemble members, and the derived results the files declare.
 
-use super::file::{self, DerivedKind, Harness, Level, Loaded, ObserverKind, Sections, Variant};
-use super::{declared, Observer, Profile};
+use super::file::{self, DerivedKind, Loaded, ObserverKind};
+use super::Profile;
+use crate::observers::{declared, Observer};
 use crate::results::CaseResult;
 use solver::case::Case;
 use solver::error::CaseError;
@@ -14,7 +15,7 @@ mod embedded {
 }
 
 /// The overrides of one run, in the order they apply.
-type Resolved = Vec<(String, toml::Value)>;
+pub(super) type Resolved = Vec<(String, toml::Value)>;
 
 /// A registered case: a case file with its resolved overrides.
 #[derive(Debug, Clone)]
@@ -36,13 +37,13 @@ pub struct Registered {
     /// The level's summary, if the run is at one.
     pub level: Option<String>,
     /// The overrides per profile (quick, standard, paper).
-    overrides: [Resolved; 3],
+    pub(super) overrides: [Resolved; 3],
     /// The observer the file names.
-    observer: Option<ObserverKind>,
+    pub(super) observer: Option<ObserverKind>,
     /// The phase it measures.
-    body: Option<String>,
+    pub(super) body: Option<String>,
     /// Ensemble members per profile.
-    members: file::Members,
+    pub(super) members: file::Members,
 }
 
 impl Registered {
@@ -63,7 +64,7 @@ impl Registered {
             &loaded.case,
             &self.file,
         )?;
-        let declared = declared::Declared::new(loaded, &self.file, None)?;
+        let declared = loaded.declared(&self.file, None)?;
         Ok(declared::WithDeclared::boxed(own, declared))
     }
 
@@ -86,7 +87,7 @@ fn index(p: Profile) -> usize {
     }
 }
 
-const PROFILES: [Profile; 3] = [Profile::Quick, Profile::Standard, Profile::Paper];
+pub(super) const PROFILES: [Profile; 3] = [Profile::Quick, Profile::Standard, Profile::Paper];
 
 /// The observer `kind` of a case (none: the declared probes alone), measuring the phase
 /// named `body`.
@@ -96,7 +97,9 @@ pub fn observer(
     case: &Case,
     file: &str,
 ) -> Result<Box<dyn Observer>, CaseError> {
-    use super::{dam_break, hysing, rising, rounding, still_tank, surface};
+    use crate::observers::{
+        dam_break, hysing, laplace, relaxation, rising, rounding, still_tank, FileOnly, Generic,
+    };
     let phase = || -> Result<u8, CaseError> {
         let name = body.ok_or_else(|| {
             CaseError::invalid(
@@ -116,14 +119,14 @@ pub fn observer(
     };
     let two_phase = case.phases.len() > 1;
     Ok(match kind {
-        None => Box::new(super::FileOnly),
-        Some(ObserverKind::Generic) => Box::new(super::Generic),
+        None => Box::new(FileOnly),
+        Some(ObserverKind::Generic) => Box::new(Generic),
         Some(ObserverKind::WetDamBreak) => Box::new(dam_break::WetDamBreak::new(case)),
         Some(ObserverKind::DryDamBreak) => Box::new(dam_break::DryDamBreak::new(case)),
         Some(ObserverKind::StillTank) => Box::new(still_tank::StillTank::new(case)),
-        Some(ObserverKind::Laplace) => Box::new(surface::Laplace::new(case, phase()?)),
+        Some(ObserverKind::Laplace) => Box::new(laplace::Laplace::new(case, phase()?)),
         Some(ObserverKind::Relaxation) => {
-            Box::new(surface::Relaxation::new(case, phase()?, two_phase))
+            Box::new(relaxation::Relaxation::new(case, phase()?, two_phase))
         }
         Some(ObserverKind::Rounding) => Box::new(rounding::Rounding::new(case, phase()?)),
         Some(ObserverKind::Rising) => Box::new(rising::Rising::new(case)),
@@ -158,7 +161,7 @@ pub fn load_path(
         None => (Some(ObserverKind::Generic), None),
     };
     let own = observer(kind, body.as_deref(), &loaded.case, &name)?;
-    let declared = declared::Declared::new(&loaded, &name, path.parent())?;
+    let declared = loaded.declared(&name, path.parent())?;
     Ok((loaded, declared::WithDeclared::boxed(own, declared)))
 }
 
@@ -179,11 +182,11 @@ impl Derived {
     /// Builds it from the inputs (in the order of `inputs`).
     pub fn derive(&self, inputs: &[CaseResult]) -> CaseResult {
         let f = match self.kind {
-            DerivedKind::Convergence => crate::convergence::derive,
-            DerivedKind::Errors => crate::convergence::derive_errors,
-            DerivedKind::Hysing => super::hysing::convergence,
-            DerivedKind::SweepA => super::rising::sweep_a,
-            DerivedKind::SweepB => super::rising::sweep_b,
+            DerivedKind::Convergence => crate::judge::convergence::derive,
+            DerivedKind::Errors => crate::judge::convergence::derive_errors,
+            DerivedKind::Hysing => crate::observers::hysing::convergence,
+            DerivedKind::SweepA => crate::observers::rising::sweep_a,
+            DerivedKind::SweepB => crate::observers::rising::sweep_b,
         };
         f(&self.name, inputs)
     }
@@ -231,286 +234,17 @@ fn build() -> Result<Registry, CaseError> {
     let mut cases = Vec::new();
     let mut derived = Vec::new();
     for (name, text) in embedded::CASE_FILES {
-        let (c, d) = runs_of(&format!("validation/cases/{name}"), text)?;
+        let (c, d) = super::runs::runs_of(&format!("validation/cases/{name}"), text)?;
         cases.extend(c);
         derived.extend(d);
     }
-    check_names(&cases, &derived)?;
+    super::runs::check_names(&cases, &derived)?;
     Ok(Registry { cases, derived })
-}
-
-/// The runs and derived results of one case file (`path` names it in messages).
-pub fn runs_of(
-    path: &str,
-    text: &'static str,
-) -> Result<(Vec<Registered>, Vec<Derived>), CaseError> {
-    let split = file::split(text, path, &[])?;
-    let base = split
-        .solver
-        .get("name")
-        .and_then(|v| v.as_str())
-        .ok_or_else(|| CaseError::invalid(path, "name", "is required but missing"))?
-        .to_string();
-    let sections = split.sections;
-    let harness = sections
-        .harness
-        .clone()
-        .ok_or_else(|| CaseError::invalid(path, "harness", "is required but missing"))?;
-    let runs = FileRuns {
-        path,
-        base: &base,
-        text,
-        harness: &harness,
-        sections: &sections,
-    }
-    .all()?;
-    let derived = sections
-        .derived
-        .iter()
-        .map(|d| Derived {
-            name: d.name.clone(),
-            summary: d.summary.clone(),
-            inputs: d.inputs.clone(),
-            kind: d.kind,
-        })
-        .collect();
-    Ok((runs, derived))
-}
-
-/// Names are unique, and a derived result reads registered runs only.
-fn check_names(cases: &[Registered], derived: &[Derived]) -> Result<(), CaseError> {
-    let mut seen = std::collections::BTreeMap::new();
-    for c in cases {
-        if let Some(first) = seen.insert(c.name.as_str(), c.file.as_str()) {
-            return Err(CaseError::invalid(
-                &c.file,
-                "variants",
-                format!("the run {:?} is also registered by {first}", c.name),
-            ));
-        }
-    }
-    for d in derived {
-        for (k, input) in d.inputs.iter().enumerate() {
-            if !seen.contains_key(input.as_str()) {
-                return Err(CaseError::invalid(
-                    "validation/cases",
-                    format!("derived {:?}: inputs[{k}]", d.name),
-                    format!("no registered run named {input:?}"),
-                ));
-            }
-        }
-    }
-    Ok(())
-}
-
-/// One file's runs.
-struct FileRuns<'a> {
-    path: &'a str,
-    base: &'a str,
-    text: &'static str,
-    harness: &'a Harness,
-    sections: &'a Sections,
-}
-
-impl FileRuns<'_> {
-    fn all(&self) -> Result<Vec<Registered>, CaseError> {
-        let mut out = Vec::new();
-        for (k, level) in self.harness.levels.iter().enumerate() {
-            let key = format!("harness.levels[{k}]");
-            out.push(self.run(None, self.level(level, &key)?, false)?);
-        }
-        for (i, v) in self.sections.variants.iter().enumerate() {
-            let key = |k: &str| format!("variants[{i}].{k}");
-            if v.levels.is_some() && v.on_level.is_some() {
-                return Err(CaseError::invalid(
-                    self.path,
-                    key("on_level"),
-                    "give levels or on_level, not both",
-                ));
-            }
-            if let Some(l) = &v.on_level {
-                out.push(self.run(Some(v), self.level(l, &key("on_level"))?, true)?);
-                continue;
-            }
-            let levels = v.levels.clone().unwrap_or_else(|| vec![String::new()]);
-            for (k, l) in levels.iter().enumerate() {
-                let level = self.level(l, &key(&format!("levels[{k}]")))?;
-                out.push(self.run(Some(v), level, false)?);
-            }
-        }
-        Ok(out)
-    }
-
-    /// The level named `name` (`""`: none), `key` naming where it was asked for.
-    fn level(&self, name: &str, key: &str) -> Result<Option<(&str, &Level)>, CaseError> {
-        if name.is_empty() {
-            return Ok(None);
-        }
-        match self.sections.levels.get_key_value(name) {
-            Some((n, l)) => Ok(Some((n.as_str(), l))),
-            None => Err(CaseError::invalid(
-                self.path,
-                key,
-                format!(
-                    "no level named {name:?}; the levels are {:?}",
-                    self.sections.levels.keys().collect::<Vec<_>>()
-                ),
-            )),
-        }
-    }
-
-    /// The chain of `first` and what it extends, root first; `key` names an item's
-    /// `extends` in messages.
-    fn chain<'b, T>(
-        &self,
-        first: &'b T,
-        find: impl Fn(&str) -> Option<&'b T>,
-        extends: impl Fn(&T) -> Option<&String>,
-        key: impl Fn(&T) -> String,
-    ) -> Result<Vec<&'b T>, CaseError> {
-        let mut chain = vec![first];
-        loop {
-            let last = chain[chain.len() - 1];
-            let Some(parent) = extends(last) else { break };
-            let p = find(parent).ok_or_else(|| {
-                CaseError::invalid(self.path, key(last), format!("nothing named {parent:?}"))
-            })?;
-            if chain.iter().any(|c| std::ptr::eq(*c, p)) {
-                return Err(CaseError::invalid(
-                    self.path,
-                    key(last),
-                    format!("{parent:?} extends itself through its chain"),
-                ));
-            }
-            chain.push(p);
-        }
-        chain.reverse();
-        Ok(chain)
-    }
-
-    /// One run: variant `v` (none: the file) at `level`; `on_level`: the level is the
-    /// variant's base and gives no suffix.
-    fn run(
-        &self,
-        v: Option<&Variant>,
-        level: Option<(&str, &Level)>,
-        on_level: bool,
-    ) -> Result<Registered, CaseError> {
-        let variants = match v {
-            Some(v) => self.chain(
-                v,
-                |n| self.sections.variants.iter().find(|x| x.name == n),
-                |x| x.extends.as_ref(),
-                |x| {
-                    let vs = &self.sections.variants;
-                    let i = vs.iter().position(|y| std::ptr::eq(x, y)).unwrap_or(0);
-                    format!("variants[{i}].extends")
-                },
-            )?,
-            None => Vec::new(),
-        };
-        let levels = match level {
-            Some((_, l)) => self.chain(
-                l,
-                |n| self.sections.levels.get(n),
-                |x| x.extends.as_ref(),
-                |x| {
-                    let ls = &self.sections.levels;
-                    let name = ls.iter().find(|(_, y)| std::ptr::eq(x, *y)).map(|(n, _)| n);
-                    format!("levels.{}.extends", name.map_or("?", |n| n.as_str()))
-                },
-            )?,
-            None => Vec::new(),
-        };
-        let resolve = |p: Profile| -> Resolved {
-            let file = self.sections.profiles.of(p).iter();
-            let lv = levels.iter().flat_map(|l| l.overrides(p));
-            let vs = variants.iter().flat_map(|v| v.overrides(p));
-            file.chain(lv)
-                .chain(vs)
-                .map(|(k, v)| (k.clone(), v.clone()))
-                .collect()
-        };
-        let mut name = self.base.to_string();
-        let mut summary = self.harness.summary.clone();
-        if let Some(v) = v {
-            name = format!("{name}-{}", v.name);
-            summary = format!("{summary}; {}", v.reason);
-        }
-        if let Some((key, l)) = level {
-            let suffix = l.suffix.as_deref().unwrap_or(key);
-            if !on_level && !suffix.is_empty() {
-                name = format!("{name}-{suffix}");
-            }
-            summary = format!("{summary} ({})", l.summary);
-        }
-        let members = variants
-            .iter()
-            .rev()
-            .find_map(|v| v.members)
-            .unwrap_or(self.harness.members);
-        Ok(Registered {
-            name,
-            summary,
-            file_summary: self.harness.summary.clone(),
-            file: self.path.to_string(),
-            toml: self.text,
-            variant: v.map(|v| v.name.clone()),
-            reason: v.map(|v| v.reason.clone()),
-            level: level.map(|(_, l)| l.summary.clone()),
-            overrides: PROFILES.map(resolve),
-            observer: self.harness.observer,
-            body: self.harness.body.clone(),
-            members,
-        })
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A small case file with a level, as a literal (for `concat!`).
-    macro_rules! tank {
-        () => {
-            r#"
-version = 1
-name = "tank"
-domain = { min = [0.0, 0.0], max = [0.2, 0.2] }
-walls = { sides = ["left", "right", "bottom"] }
-[[phases]]
-name = "water"
-rho0 = 1000.0
-mu = 1.0e-3
-eos = { p_r = 1.0e4, gamma = 7.0 }
-[[blocks]]
-phase = "water"
-shape = { kind = "rectangle", min = [0.0, 0.0], max = [0.2, 0.1] }
-[numerics]
-dx = 0.01
-kernel = "wendland_c2"
-eta = 1.3
-[time]
-end = 1.0
-output_interval = 0.1
-step = { mode = "adaptive" }
-[harness]
-summary = "a tank"
-observer = "still_tank"
-levels = ["", "fine"]
-[profiles.quick]
-"time.end" = 0.1
-[levels.fine]
-summary = "Δx = 5 mm"
-set = { "numerics.dx" = 0.005 }
-quick = { "numerics.dx" = 0.008 }
-"#
-        };
-    }
-
-    fn runs(text: &'static str) -> Result<Vec<Registered>, CaseError> {
-        runs_of("t.toml", text).map(|(r, _)| r)
-    }
 
     #[test]
     fn every_embedded_case_file_registers_and_every_run_loads_with_its_observer() {
@@ -525,70 +259,6 @@ quick = { "numerics.dx" = 0.008 }
                     .unwrap_or_else(|e| panic!("{} ({}): {e}", r.name, p.name()));
             }
         }
-    }
-
-    #[test]
-    fn a_variant_is_a_few_lines_of_data_at_the_levels_it_names() {
-        const WITH_VARIANT: &str = concat!(
-            tank!(),
-            r#"
-[[variants]]
-name = "cubic"
-reason = "the cubic spline"
-levels = ["fine"]
-set = { "numerics.kernel" = "cubic_spline" }
-"#
-        );
-        let r = runs(WITH_VARIANT).unwrap();
-        let names: Vec<&str> = r.iter().map(|r| r.name.as_str()).collect();
-        assert_eq!(names, ["tank", "tank-fine", "tank-cubic-fine"]);
-        let cubic = &r[2];
-        assert_eq!(cubic.variant.as_deref(), Some("cubic"));
-        assert!(
-            cubic.summary.contains("the cubic spline"),
-            "{}",
-            cubic.summary
-        );
-        let quick = cubic.load(Profile::Quick, &[]).unwrap().case;
-        assert_eq!(quick.numerics.dx, 0.008);
-        assert_eq!(quick.time.end, 0.1);
-        assert_eq!(quick.numerics.kernel.name(), "cubic_spline");
-        let standard = cubic.load(Profile::Standard, &[]).unwrap().case;
-        assert_eq!((standard.numerics.dx, standard.time.end), (0.005, 1.0));
-        // The user's --set comes last.
-        let set = [("numerics.dx".to_string(), "0.004".to_string())];
-        assert_eq!(
-            cubic.load(Profile::Quick, &set).unwrap().case.numerics.dx,
-            0.004
-        );
-    }
-
-    #[test]
-    fn a_variant_naming_what_does_not_exist_is_refused_with_its_key() {
-        let bad = |text: &'static str| runs(text).unwrap_err().to_string();
-        let e = bad(concat!(
-            tank!(),
-            "[[variants]]\nname = \"v\"\nreason = \"r\"\nlevels = [\"coarse\"]\n"
-        ));
-        assert_eq!(e, "t.toml: key `variants[0].levels[0]`: no level named \"coarse\"; the levels are [\"fine\"]");
-        let e = bad(concat!(
-            tank!(),
-            "[[variants]]\nname = \"v\"\nreason = \"r\"\nextends = \"w\"\n"
-        ));
-        assert_eq!(e, "t.toml: key `variants[0].extends`: nothing named \"w\"");
-        let e = bad(concat!(
-            tank!(),
-            "[[variants]]\nname = \"v\"\nreason = \"r\"\nlevels = [\"fine\"]\non_level = \"fine\"\n"
-        ));
-        assert_eq!(
-            e,
-            "t.toml: key `variants[0].on_level`: give levels or on_level, not both"
-        );
-        let e = bad(concat!(
-            tank!(),
-            "[[variants]]\nname = \"v\"\nreason = \"r\"\nextends = \"v\"\n"
-        ));
-        assert!(e.contains("extends itself"), "{e}");
     }
 
     #[test]
@@ -642,5 +312,25 @@ set = { "numerics.kernel" = "cubic_spline" }
         assert_eq!(wc.phases[0].eos.p_r, wc.phases[1].eos.p_r);
         assert_eq!(wc.phases[1].rho0, fine.phases[1].rho0);
         assert_eq!(wc.physics.surface_tension, fine.physics.surface_tension);
+    }
+
+    #[test]
+    fn every_measure_names_a_registered_case() {
+        let mut names: Vec<&str> = crate::cases::registry()
+            .iter()
+            .map(|r| r.name.as_str())
+            .collect();
+        names.extend(crate::cases::derived().iter().map(|d| d.name.as_str()));
+        for c in crate::judge::claims::claims() {
+            for ms in &c.measures {
+                for case in std::iter::once(ms.case).chain(ms.wc) {
+                    assert!(
+                        names.contains(&case),
+                        "{}: {case} is not registered",
+                        c.code
+                    );
+                }
+            }
+        }
     }
 }

@@ -361,7 +361,7 @@ mod tests {
     #[test]
     fn contour_of_the_benchmark_bubble() {
         // Each group's c(3): the last sample of the resampled curves the Hysing checks read.
-        use crate::cases::hysing::columns;
+        use crate::reference::hysing::columns;
         let last = |pick: &str| *columns(|h| h == pick)[0].last().expect("samples");
         assert_eq!(last("t"), 3.0, "the curves end at t = 3");
         let c_at_3 = |group: &str| last(&format!("{group}_circularity"));

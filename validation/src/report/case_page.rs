@@ -3,7 +3,7 @@
 //! the parameters used.
 
 use super::html::{case_status, checks_table, esc, num, outcome_html, page_head};
-use crate::plots::{self, Chart, Colour, Series, Style};
+use crate::report::plots::{self, Chart, Colour, Series, Style};
 use crate::results::{write_atomic, CaseResult, ToleranceKind};
 use std::fmt::Write;
 use std::path::Path;

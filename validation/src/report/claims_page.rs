@@ -1,9 +1,9 @@
-//! The claims page: one table, claim by claim ([`crate::claims`]): the paper's statement
+//! The claims page: one table, claim by claim ([`crate::judge::claims`]): the paper's statement
 //! and value, each measure's value at every resolution, the ensemble's spread, the weakly
 //! compressible variant's value, the EOS figure, the verdict and its reason.
 
 use super::html::{esc, num, page_head, short};
-use crate::claims::{ClaimRow, Reading};
+use crate::judge::claims::{ClaimRow, Reading};
 use std::fmt::Write;
 
 /// A reading as a cell: value, verdict, spread.

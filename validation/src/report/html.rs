@@ -17,14 +17,7 @@ pub const NO_CHECKS: &str = "no checks";
 
 /// Name of a status.
 pub fn status_name(s: Status) -> &'static str {
-    match s {
-        Status::Pass => "pass",
-        Status::Fail => "fail",
-        Status::Unresolved => "unresolved",
-        Status::Inconclusive => "inconclusive",
-        Status::Diverged => "diverged",
-        Status::Error => "error",
-    }
+    s.name()
 }
 
 /// The name a report gives a case's run: its status's, except [`NO_CHECKS`] for a run that
@@ -63,32 +56,7 @@ pub fn page_head(title: &str) -> String {
     )
 }
 
-/// Number formatting for tables: 4 significant digits.
-pub fn num(v: f64) -> String {
-    if !v.is_finite() {
-        return format!("{v}");
-    }
-    if v == 0.0 {
-        return "0".into();
-    }
-    let a = v.abs();
-    if (1e-3..1e5).contains(&a) {
-        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
-        format!("{v:.digits$}")
-    } else {
-        format!("{v:.3e}")
-    }
-}
-
-/// A number as short text: [`num`] with trailing zeros dropped (0.1, not 0.1000).
-pub fn short(v: f64) -> String {
-    let t = num(v);
-    if t.contains('.') && !t.contains('e') {
-        t.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        t
-    }
-}
+pub use crate::results::{num, short};
 
 /// The divergence or error of a case, as HTML paragraphs (empty when it ran through).
 pub fn outcome_html(c: &CaseResult) -> String {

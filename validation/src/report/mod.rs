@@ -2,11 +2,13 @@
 //! verdicts, each group's statuses, the key figures), then each group's cases, then every
 //! case's checks; a page per case ([`case_page`]); the paper's claims ([`claims_page`],
 //! `claims.json`); the scorecard of the surface-tension models ([`scorecard`]). Shared HTML
-//! pieces are in [`html`]; plots in [`crate::plots`].
+//! pieces are in [`html`]; plots in [`crate::report::plots`].
 
 pub mod case_page;
 pub mod claims_page;
+pub mod compare;
 pub mod html;
+pub mod plots;
 pub mod scorecard;
 
 use crate::results::{write_atomic, CaseResult, Status, Summary};
@@ -64,7 +66,7 @@ pub fn write(dir: &Path, results: &[CaseResult]) -> std::io::Result<()> {
             scorecard::page(results).as_bytes(),
         )?;
     }
-    let claims = crate::claims::table(results);
+    let claims = crate::judge::claims::table(results);
     if !claims.is_empty() {
         let json = serde_json::to_string_pretty(&claims).map_err(std::io::Error::other)?;
         write_atomic(&dir.join("claims.json"), json.as_bytes())?;
@@ -145,7 +147,7 @@ fn status_counts<'a>(cases: impl Iterator<Item = &'a CaseResult> + Clone) -> Str
 }
 
 /// The answer first: the claims' verdicts, each group's count of statuses, the key figures.
-fn answer(s: &Summary, claims: &[crate::claims::ClaimRow]) -> String {
+fn answer(s: &Summary, claims: &[crate::judge::claims::ClaimRow]) -> String {
     let mut h = String::from("<h2>The answer</h2>\n<ul>\n");
     if !claims.is_empty() {
         let n = |v: &str| claims.iter().filter(|c| c.verdict == v).count();
@@ -239,7 +241,7 @@ fn threads_per_case(s: &Summary) -> String {
     }
 }
 
-fn html(s: &Summary, claims: &[crate::claims::ClaimRow]) -> String {
+fn html(s: &Summary, claims: &[crate::judge::claims::ClaimRow]) -> String {
     let mut h = String::new();
     let machine = format!(
         "{} {}, {}",

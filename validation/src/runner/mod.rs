@@ -5,14 +5,18 @@
 //! watching sees.
 
 pub mod concurrent;
+pub mod members;
 pub mod outputs;
 pub mod progress;
 pub mod resume;
+pub mod vtk;
 
 pub use outputs::write_snapshot;
 pub use resume::CHECKPOINT;
 
-use crate::cases::{Observer, Profile, Series};
+use crate::cases::Profile;
+use crate::observers::Observer;
+use crate::results::Series;
 use crate::results::{write_atomic, CaseResult, Divergence, Status};
 use outputs::write_series;
 pub use progress::Display;
@@ -43,7 +47,7 @@ pub struct Job<'a> {
     /// Write ParaView files (`vtk/particles_*.vtk`, `particles.pvd`) at every output time.
     pub vtk: bool,
     /// Ensemble member: 0 runs the case as it is, k ≥ 1 from positions perturbed by
-    /// [`crate::ensemble::perturb`], writing to [`crate::ensemble::member_dir`] in the case
+    /// [`members::perturb`], writing to [`crate::judge::ensemble::member_dir`] in the case
     /// folder.
     pub member: u64,
 }
@@ -57,28 +61,10 @@ pub fn git_commit() -> String {
 /// A result for a case that could not start.
 pub fn error_result(name: &str, profile: Profile, message: String) -> CaseResult {
     CaseResult {
-        case: name.to_string(),
-        profile: profile.name().to_string(),
-        status: Status::Error,
-        particles: 0,
-        steps: 0,
-        sim_time: 0.0,
-        wall_seconds: 0.0,
-        particle_steps_per_second: 0.0,
-        force_passes_per_step: 0,
-        neighbours_per_particle: 0.0,
-        neighbour_rebuilds: 0,
-        stage_seconds: None,
         threads: rayon::current_num_threads(),
         git_commit: git_commit(),
-        kernel: String::new(),
-        dx: 0.0,
-        dt_governing: BTreeMap::new(),
-        dt_range: [0.0, 0.0],
-        checks: Vec::new(),
-        divergence: None,
         error: Some(message),
-        extra: serde_json::Value::Null,
+        ..CaseResult::empty(name, profile.name(), Status::Error)
     }
 }
 
@@ -132,7 +118,9 @@ pub fn run(job: Job, out: &Path, display: &Display) -> CaseResult {
     let (profile, file, resume) = (job.profile, job.file.clone(), job.resume);
     let dir = match job.member {
         0 => out.join(&job.name),
-        k => out.join(&job.name).join(crate::ensemble::member_dir(k)),
+        k => out
+            .join(&job.name)
+            .join(crate::judge::ensemble::member_dir(k)),
     };
     let member = job.member;
     if let Err(e) = std::fs::create_dir_all(&dir) {
@@ -187,7 +175,7 @@ impl Running<'_> {
             return Ok((sim, record, false));
         }
         let mut sim = Simulation::new_named(&self.case, file).map_err(|e| e.to_string())?;
-        crate::ensemble::perturb(&mut sim, member);
+        members::perturb(&mut sim, member);
         if !sim.projection_divergence.is_empty() && !display.is_quiet() {
             let d: Vec<String> = sim
                 .projection_divergence
@@ -222,7 +210,7 @@ impl Running<'_> {
             return None;
         }
         let k = record.vtk_index.len();
-        crate::vtk::write(&self.dir, sim, &self.name, k, &mut record.vtk_index).err()
+        crate::runner::vtk::write(&self.dir, sim, &self.name, k, &mut record.vtk_index).err()
     }
 
     /// Steps to the end time (or until the observer has what it needs, or a blow-up),

@@ -1,8 +1,8 @@
 //! What a run writes besides its result: particle snapshots and the probe series, as CSV
 //! with numbers in their shortest round-trip form (equal text means equal bits).
 
-use crate::cases::Series;
 use crate::results::write_atomic;
+use crate::results::Series;
 use solver::particles::Fluid;
 use std::path::Path;
 

@@ -4,7 +4,8 @@
 //! one would, bit for bit.
 
 use super::Record;
-use crate::cases::{Observer, Series};
+use crate::observers::Observer;
+use crate::results::Series;
 use solver::case::Case;
 use solver::scheme::Simulation;
 use std::collections::BTreeMap;

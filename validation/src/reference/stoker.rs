@@ -105,7 +105,7 @@ mod tests {
     /// Against the shared summary table (reference-data/dam-break-wet/).
     #[test]
     fn matches_the_reference_table() {
-        let text = include_str!("../../reference-data/dam-break-wet/stoker_wetbed_summary.csv");
+        let text = include_str!("../../../reference-data/dam-break-wet/stoker_wetbed_summary.csv");
         let mut rdr = csv::ReaderBuilder::new()
             .comment(Some(b'#'))
             .from_reader(text.as_bytes());

@@ -2,8 +2,8 @@
 //! drops, correlations with the bubble's height.
 
 use super::{SMOOTH, TOP_GAP};
-use crate::cases::Series;
 use crate::metrics::statistics::{moving_average, pearson};
+use crate::results::Series;
 use std::collections::BTreeMap;
 
 /// What a run's series gives.

@@ -3,10 +3,10 @@
 //! run with the paper's kernel and with the cubic spline and Wendland C2 (the case files'
 //! variants).
 
-use super::{Observer, Series};
+use super::Observer;
 use crate::metrics::{bore_position, depth_profile, rms_against, surge_front};
-use crate::results::{Check, CheckSpec, Expect};
-use crate::stoker::Stoker;
+use crate::reference::stoker::Stoker;
+use crate::results::{Check, CheckSpec, Expect, Series};
 use solver::case::Case;
 use solver::scheme::Simulation;
 

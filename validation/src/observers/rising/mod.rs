@@ -18,8 +18,10 @@ mod sweep;
 
 pub use sweep::{sweep_a, sweep_b};
 
-use super::{block_integrity, body, body_shape, unresolved_if_broken, Observer, Series};
-use crate::results::{CaseResult, Check, CheckSpec, Expect, Status};
+use super::Observer;
+use crate::judge::resolved::unresolved_if_broken;
+use crate::probes::body::{block_integrity, body, body_shape};
+use crate::results::{CaseResult, Check, CheckSpec, Expect, Series, Status};
 use solver::case::Case;
 use solver::particles::V2;
 use solver::scheme::Simulation;

@@ -7,9 +7,9 @@
 //! (`curve = "circle"`), so the report shows what the quadratic's curvature bias does to Δp.
 //! The paper-parameter square cases (`square-drop`, `square-bubble`) keep their own checks.
 
-use super::surface::{mean_pressure, sigma};
-use super::{body, body_shape, Observer, Series};
-use crate::results::{Check, CheckSpec, Expect};
+use super::Observer;
+use crate::probes::body::{body, body_shape, mean_pressure, sigma};
+use crate::results::{Check, CheckSpec, Expect, Series};
 use solver::case::Case;
 use solver::scheme::Simulation;
 

@@ -105,7 +105,7 @@ pub fn sweep_b(name: &str, inputs: &[CaseResult]) -> CaseResult {
 /// A sweep result over `inputs` (one run per ratio): an error if a run did not reach its
 /// end, else the checks `checks(ratios)` builds, with the runs' extras for the report.
 fn sweep(name: &str, inputs: &[CaseResult], checks: impl Fn(&[f64]) -> Vec<Check>) -> CaseResult {
-    let mut out = crate::convergence::combined(name, inputs);
+    let mut out = crate::judge::convergence::combined(name, inputs);
     if let Some(bad) = inputs
         .iter()
         .find(|r| r.status == Status::Diverged || r.status == Status::Error)

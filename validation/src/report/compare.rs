@@ -1,6 +1,6 @@
 //! `validation compare BASE NEW`: two result folders side by side: every check's change,
 //! the checks that flipped, status changes and the throughput ratio, and each of the paper's
-//! claims ([`crate::claims`]) with the verdicts of its measures in both, as text and HTML.
+//! claims ([`crate::judge::claims`]) with the verdicts of its measures in both, as text and HTML.
 
 use crate::report::html::{case_status, esc, num, page_head};
 use crate::results::{read_results, write_atomic, CaseResult};
@@ -165,7 +165,10 @@ fn check_rows(r: &Row, text: &mut String, html: &mut String) -> usize {
 /// The paper's claims judged from both result sets: each claim's verdict in BASE and NEW and
 /// every measure whose verdict differs, as text and an HTML table (empty without claims).
 fn claims(base: &[CaseResult], new: &[CaseResult]) -> (String, String) {
-    let (cb, cn) = (crate::claims::table(base), crate::claims::table(new));
+    let (cb, cn) = (
+        crate::judge::claims::table(base),
+        crate::judge::claims::table(new),
+    );
     if cb.is_empty() && cn.is_empty() {
         return (String::new(), String::new());
     }

@@ -12,17 +12,18 @@
 //! over T_a ([`crate::metrics::window::period_mean`]), and the whole curves are compared with
 //! the groups' mean (RMS over the run) against the groups' own spread.
 
-use super::{body, body_shape, unresolved_if_broken, Observer, Series};
+use super::Observer;
+use crate::judge::resolved::unresolved_if_broken;
 use crate::metrics::plateau::span_within;
 use crate::metrics::window::period_mean;
 use crate::metrics::{interp, rms_against};
-use crate::results::{CaseResult, Check, CheckSpec, Expect, Status};
+use crate::probes::body::{body, body_shape};
+#[cfg(test)]
+use crate::reference::hysing::group_curves;
+use crate::reference::hysing::{curves, group_spread, reference};
+use crate::results::{CaseResult, Check, CheckSpec, Expect, Series, Status};
 use solver::case::Case;
 use solver::scheme::Simulation;
-
-const CURVES: &str =
-    include_str!("../../../reference-data/hysing-tc1/tc1_all_groups_resampled_dt0.01.csv");
-const SUMMARY: &str = include_str!("../../../reference-data/hysing-tc1/tc1_all_levels_summary.csv");
 
 /// The benchmark quantities: (check id, column of the summary file).
 const QUANTITIES: [(&str, &str, &str); 5] = [
@@ -32,77 +33,6 @@ const QUANTITIES: [(&str, &str, &str); 5] = [
     ("t_v_max", "t_v_max1", "s"),
     ("yc_t3", "yc_interp_t3", "m"),
 ];
-
-/// Finest level of each group in the summary file.
-const FINEST: [(&str, &str); 3] = [("g1", "7"), ("g2", "3"), ("g3", "4")];
-
-/// (mean, half range) of a benchmark quantity over the three groups' finest levels.
-pub fn reference(column: &str) -> (f64, f64) {
-    let mut rdr = csv::Reader::from_reader(SUMMARY.as_bytes());
-    let head = rdr.headers().expect("summary header").clone();
-    let k = |name: &str| head.iter().position(|h| h == name).expect("summary column");
-    let (kg, kl, kc) = (k("group"), k("level"), k(column));
-    let vals: Vec<f64> = rdr
-        .records()
-        .filter_map(|r| r.ok())
-        .filter(|r| FINEST.iter().any(|(g, l)| &r[kg] == *g && &r[kl] == *l))
-        .filter_map(|r| r[kc].parse().ok())
-        .collect();
-    assert_eq!(vals.len(), 3, "three finest levels of {column}");
-    let (lo, hi) = vals
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
-    (vals.iter().sum::<f64>() / 3.0, 0.5 * (hi - lo))
-}
-
-/// The groups' mean curves: (t, circularity, y_c, v_c).
-fn curves() -> (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>) {
-    let mean = |suffix: &str| -> Vec<f64> {
-        let g = group_curves(suffix);
-        (0..g[0].len())
-            .map(|k| g.iter().map(|c| c[k]).sum::<f64>() / g.len() as f64)
-            .collect()
-    };
-    let t = columns(|h| h == "t").swap_remove(0);
-    (t, mean("_circularity"), mean("_yc"), mean("_vc"))
-}
-
-/// The resampled curves' columns (`reference-data/hysing-tc1/`) whose header `pick` accepts,
-/// in file order (NaN where a value does not parse).
-pub(crate) fn columns(pick: impl Fn(&str) -> bool) -> Vec<Vec<f64>> {
-    let mut rdr = csv::Reader::from_reader(CURVES.as_bytes());
-    let head = rdr.headers().expect("curves header").clone();
-    let ks: Vec<usize> = (0..head.len()).filter(|&k| pick(&head[k])).collect();
-    let mut out = vec![Vec::new(); ks.len()];
-    for r in rdr.records().filter_map(|r| r.ok()) {
-        for (g, &k) in ks.iter().enumerate() {
-            out[g].push(r[k].parse::<f64>().unwrap_or(f64::NAN));
-        }
-    }
-    out
-}
-
-/// Each group's curve of the quantity whose column ends in `suffix` (t as in [`curves`]).
-fn group_curves(suffix: &str) -> Vec<Vec<f64>> {
-    columns(|h| h.ends_with(suffix))
-}
-
-/// The largest RMS of one group's curve about the groups' mean over `lo ≤ t ≤ hi`: the spread
-/// between the published codes, for a curve check's tolerance.
-fn group_spread(suffix: &str, t: &[f64], mean: &[f64], lo: f64, hi: f64) -> f64 {
-    group_curves(suffix)
-        .iter()
-        .map(|g| {
-            let d: Vec<f64> = (0..t.len())
-                .filter(|&k| t[k] >= lo && t[k] <= hi && g[k].is_finite() && mean[k].is_finite())
-                .map(|k| g[k] - mean[k])
-                .collect();
-            (d.iter().map(|x| x * x).sum::<f64>() / d.len().max(1) as f64).sqrt()
-        })
-        .fold(0.0, f64::max)
-}
 
 /// The acoustic period 2L/c0 of the case's box, s: L its longer side, c0 = (γ p_r/ρ0)^½ of
 /// the phase `liquid` (else the first phase).
@@ -360,10 +290,10 @@ fn flatness(
 }
 
 /// The convergence study over the three levels: per quantity, the values, the observed order
-/// and Roache's GCI (from [`crate::convergence::derive`]), and the finest value checked with a
+/// and Roache's GCI (from [`crate::judge::convergence::derive`]), and the finest value checked with a
 /// tolerance that adds the measured discretisation error (GCI) to the groups' spread.
 pub fn convergence(name: &str, inputs: &[CaseResult]) -> CaseResult {
-    let mut out = crate::convergence::derive(name, inputs);
+    let mut out = crate::judge::convergence::derive(name, inputs);
     if out.status == Status::Error {
         return out;
     }
@@ -448,11 +378,29 @@ mod tests {
     #[test]
     fn the_acoustic_period_is_that_of_the_box_and_the_liquid() {
         // c0 = (7 × 57142.857 Pa / 1000 kg/m³)^½ = 20 m/s across the 2 m height: 0.2 s.
-        let case = crate::cases::find("hysing-tc1-medium")
-            .unwrap()
-            .load(crate::cases::Profile::Standard, &[])
-            .unwrap()
-            .case;
+        let text = r#"
+version = 1
+name = "box"
+domain = { min = [0.0, 0.0], max = [1.0, 2.0] }
+walls = { sides = ["left", "right", "bottom", "top"] }
+[[phases]]
+name = "liquid"
+rho0 = 1000.0
+mu = 10.0
+eos = { p_r = 57142.857142857145, gamma = 7.0, p0 = 1000.0 }
+[[blocks]]
+phase = "liquid"
+shape = { kind = "rectangle", min = [0.0, 0.0], max = [1.0, 2.0] }
+[numerics]
+dx = 0.05
+kernel = "wendland_c2"
+eta = 1.5
+[time]
+end = 1.0
+output_interval = 0.1
+step = { mode = "adaptive" }
+"#;
+        let case = Case::from_toml_str(text, "box.toml", &[]).unwrap();
         assert!((acoustic_period(&case) - 0.2).abs() < 1e-12);
     }
 

@@ -4,8 +4,8 @@
 //! built on a first moment of 0.78 settles about 30 % above hydrostatic), and with the
 //! kernel gradient correction (Bonet & Lok 1999) whether the correction removes it.
 
-use super::{Observer, Series};
-use crate::results::{Check, CheckSpec, Expect};
+use super::Observer;
+use crate::results::{Check, CheckSpec, Expect, Series};
 use solver::case::Case;
 use solver::scheme::Simulation;
 

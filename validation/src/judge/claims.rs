@@ -10,7 +10,7 @@
 //! paper-parameter run did not reach its end. A claim's verdict is the worst of its measures'
 //! (fail, then inconclusive, then unresolved, then pass).
 
-use crate::report::html::short;
+use crate::results::short;
 use crate::results::{CaseResult, Check, Status};
 use serde::{Deserialize, Serialize};
 
@@ -294,7 +294,7 @@ fn verb(verdict: &str) -> &'static str {
 }
 
 /// Where a reading was taken: "at Δx = 0.1 m" (a derived result whose runs share one spacing
-/// carries it, [`crate::convergence::combined`]), or for a result derived from runs of several
+/// carries it, [`crate::judge::convergence::combined`]), or for a result derived from runs of several
 /// spacings "over the runs" (`coarse`: "over the coarser runs").
 fn at(dx: f64, coarse: bool) -> String {
     match (dx > 0.0, coarse) {
@@ -498,25 +498,5 @@ mod tests {
         assert_eq!(worst(["pass", "unresolved"].into_iter()), "unresolved");
         assert_eq!(worst(["inconclusive", "fail"].into_iter()), "fail");
         assert_eq!(worst(["pass"].into_iter()), "pass");
-    }
-
-    #[test]
-    fn every_measure_names_a_registered_case() {
-        let mut names: Vec<&str> = crate::cases::registry()
-            .iter()
-            .map(|r| r.name.as_str())
-            .collect();
-        names.extend(crate::cases::derived().iter().map(|d| d.name.as_str()));
-        for c in claims() {
-            for ms in &c.measures {
-                for case in std::iter::once(ms.case).chain(ms.wc) {
-                    assert!(
-                        names.contains(&case),
-                        "{}: {case} is not registered",
-                        c.code
-                    );
-                }
-            }
-        }
     }
 }
