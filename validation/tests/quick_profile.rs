@@ -1,5 +1,6 @@
 //! The quick profile end to end: `validation all --profile quick` writes a result for every
-//! registered case and a summary, in the results contract; the summaries are snapshotted;
+//! registered case and a summary, in the results contract; the summaries are snapshotted, one
+//! snapshot per case file (rounded to what the profile resolves, no step counts, no timings);
 //! and the same cases run with another thread count, in two merged shards, give bitwise the
 //! same series and snapshots.
 
@@ -76,40 +77,10 @@ fn quick_profile_writes_every_result_and_the_summary() {
         .collect();
     names.extend(validation::cases::derived().iter().map(|d| d.name.as_str()));
     assert_eq!(cases.len(), names.len(), "{stderr}");
-    let mut snap = String::new();
+    let mut families: std::collections::BTreeMap<String, String> = Default::default();
     for (c, name) in cases.iter().zip(&names) {
         assert_eq!(c["case"], *name);
-        for key in [
-            "case",
-            "profile",
-            "status",
-            "particles",
-            "steps",
-            "sim_time",
-            "wall_seconds",
-            "particle_steps_per_second",
-            "threads",
-            "git_commit",
-            "checks",
-        ] {
-            assert!(c.get(key).is_some(), "{name}: no `{key}`");
-        }
-        for k in c["checks"].as_array().unwrap() {
-            for key in [
-                "id",
-                "metric",
-                "at",
-                "value",
-                "reference",
-                "tolerance",
-                "tolerance_kind",
-                "unit",
-                "source",
-                "pass",
-            ] {
-                assert!(k.get(key).is_some(), "{name}: check without `{key}`");
-            }
-        }
+        assert_contract(name, c);
         let dir = out.join(name);
         assert!(dir.join("result.json").is_file(), "{name}");
         let derived = validation::cases::derived().iter().any(|d| d.name == *name);
@@ -120,44 +91,17 @@ fn quick_profile_writes_every_result_and_the_summary() {
                 "{name}: no initial snapshot"
             );
         }
-        // Rounded summary for the regression snapshot (throughput and wall time excluded:
-        // they are measurements of the machine, not of the physics).
-        snap.push_str(&format!(
-            "{name}: {} particles={} steps={} t={}\n",
-            c["status"].as_str().unwrap(),
-            c["particles"],
-            c["steps"],
-            round(c["sim_time"].as_f64().unwrap(), 4)
-        ));
-        for k in c["checks"].as_array().unwrap() {
-            snap.push_str(&format!(
-                "  {} = {} (ref {} ± {} {}) {}\n",
-                k["id"].as_str().unwrap(),
-                round(k["value"].as_f64().unwrap_or(f64::NAN), 3),
-                round(k["reference"].as_f64().unwrap_or(f64::NAN), 3),
-                round(k["tolerance"].as_f64().unwrap_or(f64::NAN), 3),
-                k["tolerance_kind"].as_str().unwrap(),
-                if k.get("unresolved").is_some() {
-                    "UNRESOLVED"
-                } else if k["pass"].as_bool().unwrap() {
-                    "pass"
-                } else {
-                    "FAIL"
-                }
-            ));
-        }
-        if let Some(d) = c["divergence"].as_object() {
-            snap.push_str(&format!(
-                "  diverged at step {} ({})\n",
-                d["step"],
-                d["reason"].as_str().unwrap_or("")
-            ));
-        }
+        families
+            .entry(family_of(name))
+            .or_default()
+            .push_str(&rounded_summary(name, c));
     }
     assert!(out.join("index.html").is_file());
     every_link_resolves(&out);
     comparing_a_run_with_itself_flips_nothing(&out);
-    insta::assert_snapshot!(snap);
+    for (family, text) in &families {
+        insta::assert_snapshot!(family.as_str(), text);
+    }
     insta::assert_snapshot!("claims", claims_summary(&out));
     sharding.join().expect("the sharded run");
     assert_same_summaries(&shards, &out);
@@ -166,6 +110,95 @@ fn quick_profile_writes_every_result_and_the_summary() {
         std::fs::remove_dir_all(&out),
         std::fs::remove_dir_all(&shards),
     );
+}
+
+/// The case file a result belongs to (a derived result's is the file that declares it): its
+/// regression snapshot is that family's.
+fn family_of(name: &str) -> String {
+    let file = validation::cases::find(name)
+        .map(|r| r.file.clone())
+        .or_else(|| {
+            let d = validation::cases::derived().iter().find(|d| d.name == name);
+            d.map(|d| d.file.clone())
+        })
+        .expect("a registered run or derived result");
+    let stem = std::path::Path::new(&file).file_stem().unwrap();
+    stem.to_string_lossy().into_owned()
+}
+
+/// Every key of the results contract in a result and its checks.
+fn assert_contract(name: &str, c: &serde_json::Value) {
+    for key in [
+        "case",
+        "profile",
+        "status",
+        "particles",
+        "steps",
+        "sim_time",
+        "wall_seconds",
+        "particle_steps_per_second",
+        "threads",
+        "git_commit",
+        "checks",
+    ] {
+        assert!(c.get(key).is_some(), "{name}: no `{key}`");
+    }
+    for k in c["checks"].as_array().unwrap() {
+        for key in [
+            "id",
+            "metric",
+            "at",
+            "value",
+            "reference",
+            "tolerance",
+            "tolerance_kind",
+            "unit",
+            "source",
+            "pass",
+        ] {
+            assert!(k.get(key).is_some(), "{name}: check without `{key}`");
+        }
+    }
+}
+
+/// A result as its regression snapshot holds it, rounded to what the quick profile resolves:
+/// its status, particle count and end time (3 significant digits), each check's value (2)
+/// beside its reference and tolerance (3, so that a changed tolerance shows) and its verdict,
+/// and a divergence's reason; no step counts, no timings (measurements of the machine, not
+/// of the physics).
+fn rounded_summary(name: &str, c: &serde_json::Value) -> String {
+    let mut snap = format!(
+        "{name}: {} particles={} t={}\n",
+        c["status"].as_str().unwrap(),
+        c["particles"],
+        round(c["sim_time"].as_f64().unwrap(), 3)
+    );
+    for k in c["checks"].as_array().unwrap() {
+        let verdict = if k.get("unresolved").is_some() {
+            "UNRESOLVED"
+        } else if k.get("inconclusive").is_some() {
+            "INCONCLUSIVE"
+        } else if k["pass"].as_bool().unwrap() {
+            "pass"
+        } else {
+            "FAIL"
+        };
+        snap.push_str(&format!(
+            "  {} = {} (ref {} ± {} {}) {verdict}\n",
+            k["id"].as_str().unwrap(),
+            round(k["value"].as_f64().unwrap_or(f64::NAN), 2),
+            round(k["reference"].as_f64().unwrap_or(f64::NAN), 3),
+            round(k["tolerance"].as_f64().unwrap_or(f64::NAN), 3),
+            k["tolerance_kind"].as_str().unwrap(),
+        ));
+    }
+    if let Some(d) = c["divergence"].as_object() {
+        snap.push_str(&format!(
+            "  diverged ({})\n",
+            d["reason"].as_str().unwrap_or("")
+        ));
+    }
+    snap
 }
 
 /// The summary of two merged shards equals an unsharded run's, case by case.

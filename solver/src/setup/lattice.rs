@@ -14,7 +14,7 @@
 //!   each side sees the square lattice's mean gap a/2.
 //!
 //! A square lattice at rest under a positive pressure is not the arrangement SPH particles
-//! settle into: they leave it for hexagonal domains whose boundaries slip (docs/model.md,
+//! settle into: they leave it for hexagonal domains whose boundaries slip (`validation/cases/laplace-drop.md`;
 //! "Laplace drop, measured"). The hexagonal lattice starts them where they settle.
 //!
 //! Wall particles stay on the square lattice of Δx continued outside the box

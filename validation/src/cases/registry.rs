@@ -176,6 +176,8 @@ pub struct Derived {
     pub inputs: Vec<String>,
     /// How it is computed.
     pub kind: DerivedKind,
+    /// The case file that declares it, for messages and the report's grouping.
+    pub file: String,
 }
 
 impl Derived {

@@ -40,6 +40,7 @@ pub fn runs_of(
             summary: d.summary.clone(),
             inputs: d.inputs.clone(),
             kind: d.kind,
+            file: path.to_string(),
         })
         .collect();
     Ok((runs, derived))

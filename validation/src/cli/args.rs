@@ -109,6 +109,9 @@ pub struct ReportArgs {
     /// Folder with the results.
     #[arg(long, default_value = "reports")]
     pub out: PathBuf,
+    /// Also write the findings (`OUT/findings.md`) to this file, e.g. docs/findings.md.
+    #[arg(long, value_name = "FILE")]
+    pub findings: Option<PathBuf>,
 }
 
 pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {

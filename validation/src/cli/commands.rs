@@ -87,6 +87,13 @@ pub fn report(a: ReportArgs) -> ExitCode {
                 all.len(),
                 a.out.join("index.html").display()
             );
+            if let Some(to) = &a.findings {
+                if let Err(e) = std::fs::copy(a.out.join("findings.md"), to) {
+                    eprintln!("error: cannot write {}: {e}", to.display());
+                    return ExitCode::from(2);
+                }
+                eprintln!("findings: {}", to.display());
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -3,7 +3,7 @@
 //! `rms_to_curve` check is read from its CSV file when the case is loaded (a missing or
 //! malformed file is refused with its key before anything runs), or is an expression of t.
 
-use crate::metrics::series::{damping_rate, interpolate, period};
+use crate::metrics::series::{damping_rate, interp, period, rms_at};
 use crate::probes::spec::{CheckKind, DeclaredCheck};
 use crate::results::{Check, CheckSpec, Expect, Series, ToleranceKind};
 use solver::error::CaseError;
@@ -11,28 +11,10 @@ use std::path::Path;
 
 /// A reference curve: samples (t, value) in increasing t, or an expression of t.
 pub enum Curve {
-    /// Samples (t, value), t increasing.
-    Samples(Vec<(f64, f64)>),
+    /// Samples: times, increasing, and values.
+    Samples(Vec<f64>, Vec<f64>),
     /// An expression of t.
     Expression(solver::case::field::Curve),
-}
-
-impl Curve {
-    /// The time range it covers, s.
-    pub fn range(&self) -> (f64, f64) {
-        match self {
-            Curve::Samples(s) => (s[0].0, s[s.len() - 1].0),
-            Curve::Expression(_) => (f64::NEG_INFINITY, f64::INFINITY),
-        }
-    }
-
-    /// Its value at t.
-    pub fn at(&self, t: f64) -> f64 {
-        match self {
-            Curve::Samples(s) => interpolate(s.iter().copied(), t),
-            Curve::Expression(e) => e.at(t),
-        }
-    }
 }
 
 /// Reads the CSV curve of `checks[i]`: a header row, then rows of numbers; the named
@@ -105,7 +87,8 @@ pub fn read_curve(
     if s.windows(2).any(|w| w[1].0 <= w[0].0) {
         return Err(bad(format!("{}: the times must increase", path.display())));
     }
-    Ok(Curve::Samples(s))
+    let (t, v) = s.into_iter().unzip();
+    Ok(Curve::Samples(t, v))
 }
 
 /// The declared checks of a case, with their reference curves read.
@@ -218,7 +201,8 @@ fn measure(c: &DeclaredCheck, curve: Option<&Curve>, t: &[f64], x: &[f64]) -> f6
             if at < t0 || at > t1 {
                 f64::NAN
             } else {
-                interpolate(finite.iter().copied(), at)
+                let (ts, vs): (Vec<f64>, Vec<f64>) = finite.iter().copied().unzip();
+                interp(&ts, &vs, at).unwrap_or(f64::NAN)
             }
         }
         CheckKind::Final => finite[finite.len() - 1].1,
@@ -232,23 +216,19 @@ fn measure(c: &DeclaredCheck, curve: Option<&Curve>, t: &[f64], x: &[f64]) -> f6
     }
 }
 
+/// The RMS distance of the series `s` to the curve ([`rms_at`]): at the curve's samples
+/// within the series' range, or, for an expression, at the series' own samples; with
+/// `relative`, over the curve's RMS at the same points.
 fn rms_to(curve: &Curve, s: &[(f64, f64)], relative: bool) -> f64 {
-    let (t0, t1) = curve.range();
-    let (mut d2, mut r2, mut n) = (0.0, 0.0, 0usize);
-    for &(t, v) in s.iter().filter(|(t, _)| *t >= t0 && *t <= t1) {
-        let r = curve.at(t);
-        d2 += (v - r) * (v - r);
-        r2 += r * r;
-        n += 1;
-    }
-    if n == 0 {
-        return f64::NAN;
-    }
-    let rms = (d2 / n as f64).sqrt();
+    let (t, v): (Vec<f64>, Vec<f64>) = s.iter().copied().unzip();
+    let (d, r, _) = match curve {
+        Curve::Samples(ct, cv) => rms_at(&t, &v, ct, |k| cv[k]),
+        Curve::Expression(e) => rms_at(&t, &v, &t, |k| e.at(t[k])),
+    };
     if relative {
-        rms / (r2 / n as f64).sqrt()
+        d / r
     } else {
-        rms
+        d
     }
 }
 
@@ -265,10 +245,14 @@ mod tests {
     use super::*;
 
     #[test]
-    fn rms_distance_to_a_sampled_curve() {
-        let c = Curve::Samples(vec![(0.0, 0.0), (1.0, 2.0), (2.0, 0.0)]);
+    fn rms_distance_to_a_sampled_curve_at_its_samples() {
+        let c = Curve::Samples(vec![0.0, 1.0, 2.0], vec![0.0, 2.0, 0.0]);
+        // The series at the curve's samples within its range (t = 0 and 1): 0 and 2 against
+        // 0 and 2; t = 2 lies beyond the series.
         let series = [(0.0, 0.0), (0.5, 1.5), (1.0, 2.0)];
-        // differences 0, 0.5, 0: RMS = (0.25/3)^½
-        assert!((rms_to(&c, &series, false) - (0.25f64 / 3.0).sqrt()).abs() < 1e-15);
+        assert_eq!(rms_to(&c, &series, false), 0.0);
+        let off = [(0.0, 0.5), (1.0, 2.5)];
+        assert!((rms_to(&c, &off, false) - 0.5).abs() < 1e-15);
+        assert!((rms_to(&c, &off, true) - 0.5 / 2f64.sqrt()).abs() < 1e-15);
     }
 }

@@ -8,39 +8,7 @@ pub mod series;
 pub mod statistics;
 pub mod window;
 
-/// Linear interpolation of (xs, ys) at x; xs ascending; None outside `xs[0]..=xs[last]`.
-pub fn interp(xs: &[f64], ys: &[f64], x: f64) -> Option<f64> {
-    if xs.is_empty() || x < xs[0] || x > xs[xs.len() - 1] || !x.is_finite() {
-        return None;
-    }
-    let k = xs.partition_point(|&v| v < x);
-    if k == 0 {
-        return Some(ys[0]);
-    }
-    let (x0, x1, y0, y1) = (xs[k - 1], xs[k], ys[k - 1], ys[k]);
-    if x1 == x0 {
-        return Some(y1);
-    }
-    Some(y0 + (y1 - y0) * (x - x0) / (x1 - x0))
-}
-
-/// Root-mean-square of `sim(x) − reference` at the reference abscissae that lie inside the
-/// simulated range; returns (rms, points used).
-pub fn rms_against(sim_x: &[f64], sim_y: &[f64], ref_x: &[f64], ref_y: &[f64]) -> (f64, usize) {
-    let mut s = 0.0;
-    let mut n = 0;
-    for (&x, &y) in ref_x.iter().zip(ref_y) {
-        if let Some(v) = interp(sim_x, sim_y, x) {
-            s += (v - y) * (v - y);
-            n += 1;
-        }
-    }
-    if n == 0 {
-        (f64::NAN, 0)
-    } else {
-        ((s / n as f64).sqrt(), n)
-    }
-}
+pub use series::{interp, rms_against};
 
 /// Depth profile of a free-surface flow over a flat bed: in bins of `width` from `x0` to
 /// `x1`, the depth is the particle volume in the bin per unit width, Σ V_i / width. Robust
@@ -87,34 +55,31 @@ pub fn surge_front(xs: &[f64], ys: &[f64], y_max: f64, dx: f64) -> f64 {
         + 0.5 * dx
 }
 
-/// Shape of a closed boundary given by unordered points around a centre.
+/// The radial profile of a closed boundary given by unordered points around a centre: how far
+/// its points lie from it, and how much that varies. (A body's circularity is its contour's,
+/// [`contour`].)
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Roundness {
-    /// Perimeter of the area-equivalent circle over the perimeter of the boundary polygon
-    /// (1 for a circle, 2√π/4 = 0.886 for a square). Dimensionless.
-    pub circularity: f64,
+pub struct RadialProfile {
     /// Standard deviation of the boundary points' distance to the centre over its mean.
     pub radial_deviation: f64,
     /// Mean distance of the boundary points to the centre, m.
     pub mean_radius: f64,
 }
 
-/// Roundness of a body of area `area` whose boundary particles are `pts` (spacing `dx`).
+/// The radial profile of a body whose boundary particles are `pts` (spacing `dx`).
 ///
 /// The boundary is the outermost point in each angular bin around `centre` (bins about one
 /// spacing of arc wide), so a band of interface particles two or three layers thick counts
-/// as one boundary, not as a zig-zag; the polygon through those points, ordered by angle,
-/// gives the perimeter.
-pub fn roundness(pts: &[[f64; 2]], centre: [f64; 2], area: f64, dx: f64) -> Roundness {
-    let polar: Vec<(f64, f64, [f64; 2])> = pts
+/// as one boundary, not as a zig-zag.
+pub fn radial_profile(pts: &[[f64; 2]], centre: [f64; 2], dx: f64) -> RadialProfile {
+    let polar: Vec<(f64, f64)> = pts
         .iter()
         .map(|p| {
             let (x, y) = (p[0] - centre[0], p[1] - centre[1]);
-            (y.atan2(x), (x * x + y * y).sqrt(), *p)
+            (y.atan2(x), (x * x + y * y).sqrt())
         })
         .collect();
-    let nan = Roundness {
-        circularity: f64::NAN,
+    let nan = RadialProfile {
         radial_deviation: f64::NAN,
         mean_radius: f64::NAN,
     };
@@ -123,28 +88,22 @@ pub fn roundness(pts: &[[f64; 2]], centre: [f64; 2], area: f64, dx: f64) -> Roun
     }
     let mean_all = polar.iter().map(|p| p.1).sum::<f64>() / polar.len() as f64;
     let nbins = ((std::f64::consts::TAU * mean_all / dx).round() as usize).clamp(3, polar.len());
-    let mut best: Vec<Option<(f64, f64, [f64; 2])>> = vec![None; nbins];
+    let mut best: Vec<Option<f64>> = vec![None; nbins];
     for p in &polar {
         let k = (((p.0 + std::f64::consts::PI) / std::f64::consts::TAU * nbins as f64) as usize)
             .min(nbins - 1);
-        if best[k].is_none_or(|b| p.1 > b.1) {
-            best[k] = Some(*p);
+        if best[k].is_none_or(|b| p.1 > b) {
+            best[k] = Some(p.1);
         }
     }
-    let outer: Vec<(f64, f64, [f64; 2])> = best.into_iter().flatten().collect();
+    let outer: Vec<f64> = best.into_iter().flatten().collect();
     if outer.len() < 3 {
         return nan;
     }
-    let mut perimeter = 0.0;
-    for k in 0..outer.len() {
-        let (a, b) = (outer[k].2, outer[(k + 1) % outer.len()].2);
-        perimeter += ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
-    }
     let n = outer.len() as f64;
-    let mean = outer.iter().map(|p| p.1).sum::<f64>() / n;
-    let var = outer.iter().map(|p| (p.1 - mean).powi(2)).sum::<f64>() / n;
-    Roundness {
-        circularity: 2.0 * (std::f64::consts::PI * area).sqrt() / perimeter,
+    let mean = outer.iter().sum::<f64>() / n;
+    let var = outer.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / n;
+    RadialProfile {
         radial_deviation: var.sqrt() / mean,
         mean_radius: mean,
     }
@@ -177,7 +136,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn roundness_of_a_circle_and_a_square() {
+    fn radial_profile_of_a_circle_a_band_and_a_square() {
         let c = [0.5, 0.5];
         let circle: Vec<[f64; 2]> = (0..400)
             .map(|k| {
@@ -185,33 +144,23 @@ mod tests {
                 [0.5 + 0.3 * t.cos(), 0.5 + 0.3 * t.sin()]
             })
             .collect();
-        let r = roundness(&circle, c, std::f64::consts::PI * 0.09, 0.005);
-        assert!((r.circularity - 1.0).abs() < 1e-3 && r.radial_deviation < 1e-12);
+        let r = radial_profile(&circle, c, 0.005);
+        assert!(r.radial_deviation < 1e-12);
         assert!((r.mean_radius - 0.3).abs() < 1e-12);
-        let mut square = vec![];
-        for k in 0..100 {
-            let s = k as f64 / 100.0;
-            square.extend([[s, 0.0], [1.0, s], [1.0 - s, 1.0], [0.0, 1.0 - s]]);
-        }
-        let r = roundness(&square, c, 1.0, 0.01);
-        assert!(
-            (r.circularity - 2.0 * std::f64::consts::PI.sqrt() / 4.0).abs() < 1e-3,
-            "{}",
-            r.circularity
-        );
-        assert!(r.radial_deviation > 0.05);
-        // A band two layers thick around the circle still reads as a circle.
+        // A band two layers thick around the circle reads as its outer circle.
         let mut band = circle.clone();
         band.extend((0..400).map(|k| {
             let t = (k as f64 + 0.5) / 400.0 * std::f64::consts::TAU;
             [0.5 + 0.295 * t.cos(), 0.5 + 0.295 * t.sin()]
         }));
-        let r = roundness(&band, c, std::f64::consts::PI * 0.09, 0.005);
-        assert!(
-            (r.circularity - 1.0).abs() < 2e-3,
-            "band circularity {}",
-            r.circularity
-        );
+        let r = radial_profile(&band, c, 0.005);
+        assert!((r.mean_radius - 0.3).abs() < 1e-12, "{}", r.mean_radius);
+        let mut square = vec![];
+        for k in 0..100 {
+            let s = k as f64 / 100.0;
+            square.extend([[s, 0.0], [1.0, s], [1.0 - s, 1.0], [0.0, 1.0 - s]]);
+        }
+        assert!(radial_profile(&square, c, 0.01).radial_deviation > 0.05);
     }
 
     #[test]

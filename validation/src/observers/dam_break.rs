@@ -10,10 +10,6 @@ use crate::results::{Check, CheckSpec, Expect, Series};
 use solver::case::Case;
 use solver::scheme::Simulation;
 
-/// Gate position, reservoir depth, tail-water depth of the paper's set-up, m.
-const GATE: f64 = 0.38;
-const H0: f64 = 0.15;
-const H1: f64 = 0.038;
 /// Times of the paper's Figure 2 profiles, s.
 const PROFILE_TIMES: [f64; 3] = [0.28, 0.345, 0.47];
 const STOKER_SOURCE: &str = "Stoker (1957) shallow-water wet-bed solution, computed in code (reference-data/dam-break-wet/)";
@@ -30,8 +26,45 @@ struct Profile1 {
     bore_sim: Option<f64>,
 }
 
+/// The wet bed's geometry, read from the case it judges: the gate is the reservoir block's
+/// downstream face, the reservoir depth its top, the tail water's depth the tail block's top
+/// (the blocks labelled `reservoir` and `tail`, else the first two), m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WetBed {
+    /// Gate position x, m.
+    pub gate: f64,
+    /// Reservoir depth h0, m.
+    pub h0: f64,
+    /// Tail-water depth h1, m.
+    pub h1: f64,
+    /// The reservoir's length from its back wall to the gate, m.
+    pub length: f64,
+}
+
+impl WetBed {
+    /// The geometry of `case`.
+    pub fn of(case: &Case) -> WetBed {
+        let block = |label: &str, k: usize| {
+            case.blocks
+                .iter()
+                .find(|b| b.label.as_deref() == Some(label))
+                .unwrap_or(&case.blocks[k.min(case.blocks.len() - 1)])
+                .shape
+                .bounds()
+        };
+        let (reservoir, tail) = (block("reservoir", 0), block("tail", 1));
+        WetBed {
+            gate: reservoir.1[0],
+            h0: reservoir.1[1],
+            h1: tail.1[1],
+            length: reservoir.1[0] - reservoir.0[0],
+        }
+    }
+}
+
 /// Observer of the wet dam break.
 pub struct WetDamBreak {
+    bed: WetBed,
     stoker: Stoker,
     dx: f64,
     length: f64,
@@ -42,12 +75,14 @@ pub struct WetDamBreak {
 impl WetDamBreak {
     pub(crate) fn new(case: &Case) -> Self {
         let g = -case.physics.gravity[1];
-        let stoker = Stoker::new(H0, H1, g);
+        let bed = WetBed::of(case);
+        let stoker = Stoker::new(bed.h0, bed.h1, g);
         WetDamBreak {
+            bed,
             stoker,
             dx: case.numerics.dx,
             length: case.domain.max[0],
-            level: H1 + 0.5 * (stoker.h2 - H1),
+            level: bed.h1 + 0.5 * (stoker.h2 - bed.h1),
             profiles: Vec::new(),
         }
     }
@@ -57,7 +92,7 @@ impl WetDamBreak {
         let xs: Vec<f64> = f.pos.iter().map(|p| p.x).collect();
         let vs: Vec<f64> = f.mass.iter().zip(&f.rho).map(|(m, r)| m / r).collect();
         let (c, h) = depth_profile(&xs, &vs, 0.0, self.length, 2.0 * self.dx);
-        (c.iter().map(|x| x - GATE).collect(), h)
+        (c.iter().map(|x| x - self.bed.gate).collect(), h)
     }
 }
 
@@ -88,7 +123,7 @@ impl Observer for WetDamBreak {
         let bore_sim = bore_position(&c, &h, self.level);
         self.profiles.push(Profile1 {
             t,
-            valid_from: self.stoker.valid_from(GATE, t),
+            valid_from: self.stoker.valid_from(self.bed.length, t),
             x_from_gate: c,
             depth: h,
             stoker,
@@ -127,7 +162,7 @@ impl Observer for WetDamBreak {
                 metric: "RMS depth error against Stoker over the valid region".into(),
                 at: Some(p.t),
                 value: rms,
-                expect: Expect::abs(0.0, 0.1 * H0),
+                expect: Expect::abs(0.0, 0.1 * self.bed.h0),
                 unit: "m".into(),
                 source: STOKER_SOURCE.into(),
                 basis: WET_BASIS.into(),
@@ -149,7 +184,7 @@ impl Observer for WetDamBreak {
     fn extra(&self, _series: &Series) -> serde_json::Value {
         serde_json::json!({ "profiles": self.profiles, "stoker": {
             "h0": self.stoker.h0, "h1": self.stoker.h1, "h2": self.stoker.h2,
-            "u2": self.stoker.u2, "bore_speed": self.stoker.s } })
+            "u2": self.stoker.u2, "bore_speed": self.stoker.s, "gate": self.bed.gate } })
     }
 }
 

@@ -2,8 +2,7 @@
 //! the pressure jump σ/R, and the spurious speeds, averaged over the last 20 % of the run.
 
 use super::{Observer, ASSUMED};
-use crate::metrics::roundness;
-use crate::probes::body::{body, mean_pressure, sigma};
+use crate::probes::body::{body, body_shape, pressure_jump, sigma};
 use crate::results::{Check, CheckSpec, Expect, Series};
 use solver::case::Case;
 use solver::scheme::Simulation;
@@ -14,10 +13,8 @@ use solver::surface::Interface;
 /// removes what is left).
 pub struct Laplace {
     phase: u8,
-    dx: f64,
     sigma: f64,
     h: f64,
-    two_phase: bool,
     rho0: f64,
 }
 
@@ -25,10 +22,8 @@ impl Laplace {
     pub(crate) fn new(case: &Case, phase: u8) -> Self {
         Laplace {
             phase,
-            dx: case.numerics.dx,
             sigma: sigma(case),
             h: case.numerics.eta * case.numerics.dx,
-            two_phase: case.phases.len() > 1,
             rho0: case.phases[phase as usize].rho0,
         }
     }
@@ -74,31 +69,19 @@ impl Observer for Laplace {
         }
         let mean = k / n.max(1) as f64;
         let spread = ((k2 / n.max(1) as f64 - mean * mean).max(0.0)).sqrt() / mean;
-        let p_in = mean_pressure(sim, self.phase, b.centre, 0.0, r - 3.0 * self.h, 0.0);
-        let p_out = if self.two_phase {
-            mean_pressure(
-                sim,
-                1 - self.phase,
-                b.centre,
-                r + 3.0 * self.h,
-                f64::INFINITY,
-                3.0 * self.h,
-            )
-        } else {
-            0.0
-        };
+        let jump = pressure_jump(sim, self.phase, b.centre, r, self.h);
         let vmax = f.vel.iter().map(|v| v.norm()).fold(0.0, f64::max);
-        let round = roundness(&b.boundary, [b.centre.x, b.centre.y], b.area, self.dx);
+        let circularity = body_shape(sim, self.phase).outline.circularity;
         vec![
             r,
             mean,
             // No interface particles, no circle: NaN, so the κ check cannot pass against 1/0.
             if n > 0 { band / n as f64 } else { f64::NAN },
             spread,
-            p_in - p_out,
+            jump,
             self.sigma / r,
             vmax,
-            round.circularity,
+            circularity,
             nofit as f64,
         ]
     }
@@ -133,7 +116,7 @@ impl Observer for Laplace {
             }),
             Check::from(CheckSpec {
                 id: "pressure_jump".into(),
-                metric: "mean p inside (r < R − 3h) minus mean p outside (r > R + 3h), last 20 %".into(),
+                metric: "mean p inside (r < R/2) minus mean p outside (r > R + 3h), last 20 %".into(),
                 at,
                 value: mean(&dp),
                 expect: Expect::rel(self.sigma / r_end, 0.10),
@@ -192,10 +175,8 @@ mod laplace_tests {
     fn the_curvature_check_reads_the_bands_circle_and_fails_without_a_band() {
         let obs = Laplace {
             phase: 1,
-            dx: 0.02,
             sigma: 1.0,
             h: 0.026,
-            two_phase: true,
             rho0: 1.0,
         };
         let on_band = kappa_check(&obs, &[(1.0 / 0.24, 0.24); 5]);

@@ -3,8 +3,8 @@
 //! radius and pressure jump.
 
 use super::{Observer, ASSUMED};
-use crate::metrics::roundness;
-use crate::probes::body::{body, mean_pressure, sigma};
+use crate::metrics::radial_profile;
+use crate::probes::body::{body, body_shape, pressure_jump, sigma};
 use crate::results::{Check, CheckSpec, Expect, Series};
 use solver::case::Case;
 use solver::particles::V2;
@@ -87,30 +87,18 @@ impl Observer for Relaxation {
             self.corner_share = Some(if all > 0.0 { near / all } else { f64::NAN });
         }
         let b = body(sim, self.phase);
-        let round = roundness(&b.boundary, [b.centre.x, b.centre.y], b.area, self.dx);
-        let r = round.mean_radius + 0.5 * self.dx; // outermost particles sit Δx/2 inside
-        let r_area = (b.area / std::f64::consts::PI).sqrt();
-        let p_in = mean_pressure(sim, self.phase, b.centre, 0.0, 0.5 * r, 0.0);
-        let p_out = if self.bubble {
-            mean_pressure(
-                sim,
-                1 - self.phase,
-                b.centre,
-                r + 3.0 * self.h,
-                f64::INFINITY,
-                3.0 * self.h,
-            )
-        } else {
-            0.0
-        };
+        let profile = radial_profile(&b.boundary, [b.centre.x, b.centre.y], self.dx);
+        let r = profile.mean_radius + 0.5 * self.dx; // outermost particles sit Δx/2 inside
+        let r_area = b.radius();
+        let jump = pressure_jump(sim, self.phase, b.centre, r_area, self.h);
         let vmax = f.vel.iter().map(|v| v.norm()).fold(0.0, f64::max);
         vec![
-            round.circularity,
-            round.radial_deviation,
+            body_shape(sim, self.phase).outline.circularity,
+            profile.radial_deviation,
             r,
             r_area,
-            p_in - p_out,
-            self.sigma / r,
+            jump,
+            self.sigma / r_area,
             vmax,
         ]
     }
@@ -158,7 +146,7 @@ impl Observer for Relaxation {
             if let Some(k) = t.iter().position(|&x| x >= 2.0 - 1e-9) {
                 out.push(Check::from(CheckSpec {
                     id: "circularity@t=2".into(),
-                    metric: "circularity of the bubble boundary at t = 2 s".into(),
+                    metric: "circularity of the bubble's C = ½ contour at t = 2 s".into(),
                     at: Some(t[k]),
                     value: col("circularity")[k],
                     expect: Expect::abs(1.0, 0.05),
@@ -170,7 +158,7 @@ impl Observer for Relaxation {
         }
         out.push(Check::from(CheckSpec {
             id: "circularity@end".into(),
-            metric: format!("circularity of the {what} boundary at the end"),
+            metric: format!("circularity of the {what}'s C = ½ contour at the end"),
             at: Some(t_end),
             value: last("circularity"),
             expect: Expect::abs(1.0, 0.05),
@@ -207,7 +195,7 @@ impl Observer for Relaxation {
             value: last("pressure_jump"),
             expect: Expect::rel(last("laplace_jump"), 0.2),
             unit: "Pa".into(),
-            source: "Laplace law in 2D: Δp = σ/R at the measured radius".into(),
+            source: "Laplace law in 2D: Δp = σ/R, R the radius (A/π)^½ of the body's area".into(),
             basis: ASSUMED.into(),
         }));
         out

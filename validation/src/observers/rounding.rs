@@ -8,7 +8,7 @@
 //! The paper-parameter square cases (`square-drop`, `square-bubble`) keep their own checks.
 
 use super::Observer;
-use crate::probes::body::{body, body_shape, mean_pressure, sigma};
+use crate::probes::body::{body, body_shape, pressure_jump, sigma};
 use crate::results::{Check, CheckSpec, Expect, Series};
 use solver::case::Case;
 use solver::scheme::Simulation;
@@ -48,22 +48,13 @@ impl Observer for Rounding {
     fn sample(&mut self, sim: &Simulation) -> Vec<f64> {
         let b = body(sim, self.phase);
         let shape = body_shape(sim, self.phase);
-        let r = (shape.outline.area / std::f64::consts::PI).sqrt();
-        let p_in = mean_pressure(sim, self.phase, b.centre, 0.0, 0.5 * r, 0.0);
-        let p_out = mean_pressure(
-            sim,
-            1 - self.phase,
-            b.centre,
-            r + 3.0 * self.h,
-            f64::INFINITY,
-            3.0 * self.h,
-        );
+        let r = b.radius();
         let vmax = sim.fluid.vel.iter().map(|v| v.norm()).fold(0.0, f64::max);
         vec![
             shape.outline.circularity,
             shape.integrity,
             r,
-            p_in - p_out,
+            pressure_jump(sim, self.phase, b.centre, r, self.h),
             vmax,
         ]
     }

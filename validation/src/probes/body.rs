@@ -1,15 +1,49 @@
 //! Measures of a phase's body on the current state: its centroid, area, top and boundary
-//! points ([`body`]), its outline and integrity ([`body_shape`], [`block_integrity`]), the
-//! mean pressure over an annulus ([`mean_pressure`]), shared by the observers.
+//! points ([`stats`], [`body`]), its outline and integrity ([`body_shape`],
+//! [`block_integrity`]), the pressure jump across its interface ([`pressure_jump`]), shared
+//! by the observers and the declared probes.
 
 use solver::case::Case;
 use solver::particles::V2;
 use solver::scheme::Simulation;
 use solver::surface::Interface;
 
-/// Geometry of one phase's body: volume-weighted centroid and vertical velocity, area, the
-/// highest particle, and the boundary points (the phase's particles flagged as interface,
-/// free surface or unfitted interface by the surface-tension stage).
+/// Volume-weighted statistics of a set of particles: centroid, mean velocity, area, and the
+/// highest particle.
+pub struct Stats {
+    /// Centroid Σ V x / Σ V, m.
+    pub centre: V2,
+    /// Mean velocity Σ V v / Σ V, m/s.
+    pub velocity: V2,
+    /// Area Σ V = Σ m/ρ, m².
+    pub area: f64,
+    /// The highest particle, m.
+    pub top: f64,
+}
+
+/// The [`Stats`] of the particles `member` selects, in index order.
+pub fn stats(sim: &Simulation, member: impl Fn(usize) -> bool) -> Stats {
+    let f = &sim.fluid;
+    let (mut c, mut v, mut a) = (V2::zeros(), V2::zeros(), 0.0);
+    let mut top = f64::NEG_INFINITY;
+    for i in (0..f.len()).filter(|&i| member(i)) {
+        let vol = f.mass[i] / f.rho[i];
+        c += vol * f.pos[i];
+        v += vol * f.vel[i];
+        a += vol;
+        top = top.max(f.pos[i].y);
+    }
+    Stats {
+        centre: c / a,
+        velocity: v / a,
+        area: a,
+        top,
+    }
+}
+
+/// Geometry of one phase's body: its [`Stats`] and its boundary points (the phase's
+/// particles flagged as interface, free surface or unfitted interface by the
+/// surface-tension stage).
 pub struct Body {
     /// Volume-weighted centroid, m.
     pub centre: V2,
@@ -23,33 +57,32 @@ pub struct Body {
     pub boundary: Vec<[f64; 2]>,
 }
 
+impl Body {
+    /// The radius of the disk of its area, (A/π)^½, m.
+    pub fn radius(&self) -> f64 {
+        (self.area / std::f64::consts::PI).sqrt()
+    }
+}
+
 /// The [`Body`] of `phase` now.
 pub fn body(sim: &Simulation, phase: u8) -> Body {
     let f = &sim.fluid;
-    let (mut c, mut vy, mut a) = (V2::zeros(), 0.0, 0.0);
-    let mut top = f64::NEG_INFINITY;
-    let mut boundary = Vec::new();
-    for i in 0..f.len() {
-        if f.phase[i] != phase {
-            continue;
-        }
-        let v = f.mass[i] / f.rho[i];
-        c += v * f.pos[i];
-        vy += v * f.vel[i].y;
-        a += v;
-        top = top.max(f.pos[i].y);
-        if matches!(
-            sim.surface.flag.get(i),
-            Some(Interface::Interface | Interface::FreeSurface | Interface::NoFit)
-        ) {
-            boundary.push([f.pos[i].x, f.pos[i].y]);
-        }
-    }
+    let s = stats(sim, |i| f.phase[i] == phase);
+    let boundary = (0..f.len())
+        .filter(|&i| f.phase[i] == phase)
+        .filter(|&i| {
+            matches!(
+                sim.surface.flag.get(i),
+                Some(Interface::Interface | Interface::FreeSurface | Interface::NoFit)
+            )
+        })
+        .map(|i| [f.pos[i].x, f.pos[i].y])
+        .collect();
     Body {
-        centre: c / a,
-        vy: vy / a,
-        area: a,
-        top,
+        centre: s.centre,
+        vy: s.velocity.y,
+        area: s.area,
+        top: s.top,
         boundary,
     }
 }
@@ -66,13 +99,18 @@ pub struct BodyShape {
 
 /// The [`BodyShape`] of `phase` now.
 pub fn body_shape(sim: &Simulation, phase: u8) -> BodyShape {
-    let f = &sim.fluid;
-    let member: Vec<bool> = f.phase.iter().map(|&p| p == phase).collect();
-    let vol: Vec<f64> = f.mass.iter().zip(&f.rho).map(|(m, r)| m / r).collect();
+    let member: Vec<bool> = sim.fluid.phase.iter().map(|&p| p == phase).collect();
     BodyShape {
-        outline: crate::metrics::contour::outline(&f.pos, &vol, &member),
+        outline: outline(sim, &member),
         integrity: integrity(sim, &member),
     }
+}
+
+/// The C = ½ contour of the particles `member` selects ([`crate::metrics::contour`]).
+pub fn outline(sim: &Simulation, member: &[bool]) -> crate::metrics::contour::Outline {
+    let f = &sim.fluid;
+    let vol: Vec<f64> = f.mass.iter().zip(&f.rho).map(|(m, r)| m / r).collect();
+    crate::metrics::contour::outline(&f.pos, &vol, member)
 }
 
 /// The share of the particles `member` selects in their largest connected cluster, over the
@@ -94,9 +132,40 @@ pub fn block_integrity(sim: &Simulation, phase: u8, block: u16) -> f64 {
     integrity(sim, &member)
 }
 
-/// Mean pressure of `phase` particles with distance to `c` in [r0, r1), at least `wall_gap`
-/// from the domain box.
-pub fn mean_pressure(sim: &Simulation, phase: u8, c: V2, r0: f64, r1: f64, wall_gap: f64) -> f64 {
+/// The pressure jump across the interface of a round body of `phase` centred at `c`, of
+/// radius `r`: the mean pressure of its particles within r/2 of `c` minus that of the other
+/// phases' particles beyond r + 3h and at least 3h from the domain box (0 without another
+/// phase: a free surface, the void outside), Pa; NaN where either region holds no particle.
+/// With h the kernel's smoothing length, both regions lie beyond the support 2h of the
+/// interface band whatever the resolution, as long as r > 4h.
+pub fn pressure_jump(sim: &Simulation, phase: u8, c: V2, r: f64, h: f64) -> f64 {
+    let f = &sim.fluid;
+    let inside = mean_pressure(sim, |i| f.phase[i] == phase, c, 0.0, 0.5 * r, 0.0);
+    let outside = if sim.case.phases.len() > 1 {
+        mean_pressure(
+            sim,
+            |i| f.phase[i] != phase,
+            c,
+            r + 3.0 * h,
+            f64::INFINITY,
+            3.0 * h,
+        )
+    } else {
+        0.0
+    };
+    inside - outside
+}
+
+/// Mean pressure of the particles `member` selects with distance to `c` in [r0, r1), at
+/// least `wall_gap` from the domain box.
+fn mean_pressure(
+    sim: &Simulation,
+    member: impl Fn(usize) -> bool,
+    c: V2,
+    r0: f64,
+    r1: f64,
+    wall_gap: f64,
+) -> f64 {
     let f = &sim.fluid;
     let (lo, hi) = (sim.case.domain.min, sim.case.domain.max);
     let (mut s, mut n) = (0.0, 0usize);
@@ -107,7 +176,7 @@ pub fn mean_pressure(sim: &Simulation, phase: u8, c: V2, r0: f64, r1: f64, wall_
             && p.x < hi[0] - wall_gap
             && p.y > lo[1] + wall_gap
             && p.y < hi[1] - wall_gap;
-        if f.phase[i] == phase && r >= r0 && r < r1 && inside_box {
+        if member(i) && r >= r0 && r < r1 && inside_box {
             s += f.p[i];
             n += 1;
         }

@@ -79,31 +79,23 @@ impl DeclaredProbes {
         let f = &sim.fluid;
         let sel: Vec<usize> = (0..f.len()).filter(|&i| self.selects(k, sim, i)).collect();
         let vol = |i: usize| f.mass[i] / f.rho[i];
-        let weighted = |x: &dyn Fn(usize) -> V2| {
-            let (mut s, mut v) = (V2::zeros(), 0.0);
-            for &i in &sel {
-                s += vol(i) * x(i);
-                v += vol(i);
-            }
-            s / v
-        };
+        let stats = || super::body::stats(sim, |i| self.selects(k, sim, i));
         match p.kind {
             ProbeKind::Centroid => {
-                let c = weighted(&|i| f.pos[i]);
+                let c = stats().centre;
                 out.extend([c.x, c.y]);
             }
             ProbeKind::MeanVelocity => {
-                let c = weighted(&|i| f.vel[i]);
+                let c = stats().velocity;
                 out.extend([c.x, c.y]);
             }
-            ProbeKind::Area => out.push(sel.iter().map(|&i| vol(i)).sum()),
+            ProbeKind::Area => out.push(stats().area),
             ProbeKind::Circularity => {
                 let mut member = vec![false; f.len()];
                 for &i in &sel {
                     member[i] = true;
                 }
-                let vols: Vec<f64> = (0..f.len()).map(vol).collect();
-                out.push(crate::metrics::contour::outline(&f.pos, &vols, &member).circularity);
+                out.push(super::body::outline(sim, &member).circularity);
             }
             ProbeKind::Field => out.push(field(
                 sim,
@@ -121,7 +113,7 @@ impl DeclaredProbes {
                     .sum(),
             ),
             ProbeKind::Deformation => {
-                let c = weighted(&|i| f.pos[i]);
+                let c = stats().centre;
                 let (mut ixx, mut iyy) = (0.0, 0.0);
                 for &i in &sel {
                     let d = f.pos[i] - c;

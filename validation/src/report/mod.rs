@@ -1,12 +1,14 @@
 //! The report: `summary.json`; the index page, which opens with the answer (the claims'
 //! verdicts, each group's statuses, the key figures), then each group's cases, then every
 //! case's checks; a page per case ([`case_page`]); the paper's claims ([`claims_page`],
-//! `claims.json`); the scorecard of the surface-tension models ([`scorecard`]). Shared HTML
+//! `claims.json`); the scorecard of the surface-tension models ([`scorecard`]); `findings.md`
+//! ([`findings`]). Shared HTML
 //! pieces are in [`html`]; plots in [`crate::report::plots`].
 
 pub mod case_page;
 pub mod claims_page;
 pub mod compare;
+pub mod findings;
 pub mod html;
 pub mod plots;
 pub mod scorecard;
@@ -75,6 +77,10 @@ pub fn write(dir: &Path, results: &[CaseResult]) -> std::io::Result<()> {
             claims_page::page(&claims).as_bytes(),
         )?;
     }
+    write_atomic(
+        &dir.join("findings.md"),
+        findings::markdown(results, &claims).as_bytes(),
+    )?;
     write_atomic(&dir.join("index.html"), html(&summary, &claims).as_bytes())
 }
 
