@@ -258,13 +258,17 @@ fn assert_same_files(sharded: &Path, whole: &Path) {
     );
 }
 
-/// The claims page's table (`claims.json`), rounded: each claim's verdict, each measure's
-/// values at both levels and the weakly compressible variant's, its verdict and reason.
+/// The claims page's table (`claims.json`), rounded: each claim's verdict on each rung and on
+/// the last, each measure's reading on each rung, at the coarser level and in the readings,
+/// its verdict and reason.
 fn claims_summary(out: &Path) -> String {
     let claims: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("claims.json")).unwrap()).unwrap();
     let mut text = String::new();
     let reading = |r: &serde_json::Value| {
+        if r.is_null() {
+            return "-".to_string();
+        }
         format!(
             "{} {} {}",
             r["case"].as_str().unwrap(),
@@ -272,30 +276,41 @@ fn claims_summary(out: &Path) -> String {
             r["verdict"].as_str().unwrap()
         )
     };
+    let list = |v: &serde_json::Value| -> String {
+        let items: Vec<String> = v.as_array().unwrap().iter().map(reading).collect();
+        items.join("; ")
+    };
     for c in claims.as_array().unwrap() {
+        let rungs: Vec<&str> = c["rung_verdicts"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap())
+            .collect();
         text.push_str(&format!(
-            "{}: {}\n",
+            "{} ({}): [{}] -> {}: {}\n",
             c["code"].as_str().unwrap(),
-            c["verdict"].as_str().unwrap()
+            c["ladder"].as_str().unwrap(),
+            rungs.join(", "),
+            c["verdict"].as_str().unwrap(),
+            c["summary"].as_str().unwrap()
         ));
         for m in c["measures"].as_array().unwrap() {
-            let levels: Vec<String> = m["levels"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(reading)
-                .collect();
             text.push_str(&format!(
-                "  {} [{}] wc: {} -> {} ({})\n",
+                "  {} [{}] coarser: [{}] readings: [{}] -> {} ({})\n",
                 m["check"].as_str().unwrap(),
-                levels.join("; "),
-                m.get("wc").map_or("-".to_string(), reading),
+                list(&m["rungs"]),
+                list(&m["coarser"]),
+                list(&m["readings"]),
                 m["verdict"].as_str().unwrap(),
                 m["reason"].as_str().unwrap()
             ));
         }
     }
-    assert!(text.contains("A1: ") && text.contains("D1: "), "{text}");
+    assert!(
+        text.contains("A1 (A): ") && text.contains("D1 (D): "),
+        "{text}"
+    );
     text
 }
 

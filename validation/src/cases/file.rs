@@ -295,6 +295,8 @@ pub enum DerivedKind {
     SweepA,
     /// Case B over the density ratio.
     SweepB,
+    /// Case B against case A at one ratio (inputs: case A's run, then case B's).
+    BAgainstA,
 }
 
 /// A case file split into the solver's tree and the harness's sections.

@@ -1,7 +1,9 @@
 //! Body integrity: the share of a phase's particles in its largest connected cluster, two
-//! particles of the phase being connected when they are within the kernel support 2h_ij of
-//! each other. A bubble broken into fragments or a spray of single particles has a small
-//! share; the harness calls a body unresolved below [`INTEGRITY_THRESHOLD`].
+//! particles of the phase being connected when they are in contact (within
+//! [`super::mixing::CONTACT`] Δx: near neighbours, not the kernel support, so gas particles two
+//! or three spacings apart with liquid between them are not one body). A bubble broken into
+//! fragments or a spray of single particles has a small share; the harness calls a body
+//! unresolved below [`INTEGRITY_THRESHOLD`].
 
 use solver::particles::V2;
 
@@ -47,7 +49,7 @@ pub fn largest_cluster_share(
 }
 
 /// All pairs within 2h (h per particle, pair h_ij = (h_i + h_j)/2), by brute force: for
-/// synthetic sets and tests.
+/// synthetic sets and tests (h = CONTACT Δx/2 gives the contacts).
 pub fn pairs_brute_force(pos: &[V2], h: &[f64]) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
     for i in 0..pos.len() {

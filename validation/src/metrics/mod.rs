@@ -3,6 +3,7 @@
 
 pub mod cluster;
 pub mod contour;
+pub mod mixing;
 pub mod plateau;
 pub mod series;
 pub mod statistics;

@@ -2,7 +2,8 @@
 //! correlations.
 
 /// Centred moving average over a window of `w` seconds (`t` ascending, as a series is): the
-/// window is a contiguous run of samples, found with two pointers.
+/// window is a contiguous run of samples, found with two pointers; NaN throughout when `v`
+/// is shorter than `t` (a column the series does not have).
 pub fn moving_average(t: &[f64], v: &[f64], w: f64) -> Vec<f64> {
     let (mut lo, mut hi) = (0, 0);
     (0..t.len())
@@ -15,9 +16,9 @@ pub fn moving_average(t: &[f64], v: &[f64], w: f64) -> Vec<f64> {
                 hi += 1;
             }
             let (mut s, mut n) = (0.0, 0.0);
-            for j in lo..hi {
-                if v[j].is_finite() {
-                    s += v[j];
+            for x in v.get(lo..hi).unwrap_or_default() {
+                if x.is_finite() {
+                    s += x;
                     n += 1.0;
                 }
             }

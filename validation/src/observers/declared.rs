@@ -94,6 +94,9 @@ impl Observer for WithDeclared {
         c.extend(self.declared.checks(series));
         c
     }
+    fn checks_before_divergence(&self, series: &Series) -> Vec<Check> {
+        self.inner.checks_before_divergence(series)
+    }
     fn extra(&self, series: &Series) -> serde_json::Value {
         self.inner.extra(series)
     }

@@ -13,7 +13,7 @@
 //! the groups' mean (RMS over the run) against the groups' own spread.
 
 use super::Observer;
-use crate::judge::resolved::unresolved_if_broken;
+use crate::judge::resolved::unresolved_unless_one_body;
 use crate::metrics::plateau::span_within;
 use crate::metrics::window::period_mean;
 use crate::metrics::{interp, rms_against};
@@ -149,6 +149,7 @@ impl Observer for Hysing {
             "yc",
             "vc",
             "integrity",
+            "mixing",
             "reference_circularity",
             "reference_yc",
             "reference_vc",
@@ -167,6 +168,7 @@ impl Observer for Hysing {
             g.centre.y,
             g.vy,
             shape.integrity,
+            shape.mixing,
             at(rc),
             at(ry),
             at(rv),
@@ -238,7 +240,7 @@ impl Observer for Hysing {
             })
             .collect();
         checks.extend(self.curve_checks(&t, &circ, &vc));
-        unresolved_if_broken(&mut checks, &t, &col("integrity"), "bubble", |_| true);
+        unresolved_unless_one_body(&mut checks, s, "bubble", |_| true);
         checks
     }
 }

@@ -41,6 +41,7 @@ impl Observer for Laplace {
             "max_speed",
             "circularity",
             "no_fit",
+            "mixing",
         ]
         .iter()
         .map(|s| s.to_string())
@@ -71,7 +72,7 @@ impl Observer for Laplace {
         let spread = ((k2 / n.max(1) as f64 - mean * mean).max(0.0)).sqrt() / mean;
         let jump = pressure_jump(sim, self.phase, b.centre, r, self.h);
         let vmax = f.vel.iter().map(|v| v.norm()).fold(0.0, f64::max);
-        let circularity = body_shape(sim, self.phase).outline.circularity;
+        let shape = body_shape(sim, self.phase);
         vec![
             r,
             mean,
@@ -81,8 +82,9 @@ impl Observer for Laplace {
             jump,
             self.sigma / r,
             vmax,
-            circularity,
+            shape.outline.circularity,
             nofit as f64,
+            shape.mixing,
         ]
     }
 

@@ -4,7 +4,8 @@
 //! * [`dam_break`]: the wet bed against Stoker's solution, the dry bed against the experiments;
 //! * [`still_tank`]: water at rest against hydrostatics;
 //! * [`laplace`]: a static drop; [`relaxation`]: the paper's squares relaxing to a disk;
-//!   [`rounding`]: a square relaxing with a consistent EOS;
+//!   [`rounding`]: a square relaxing with a consistent EOS; [`square`]: the paper's claims of
+//!   both;
 //! * [`rising`]: the paper's rising bubbles (cases A and B); [`hysing`]: Hysing et al.'s
 //!   test case 1;
 //! * [`declared`]: the probes and checks a case file declares, beside any of them.
@@ -16,6 +17,7 @@ pub mod laplace;
 pub mod relaxation;
 pub mod rising;
 pub mod rounding;
+pub mod square;
 pub mod still_tank;
 
 use crate::results::{Check, Series};
@@ -39,6 +41,11 @@ pub trait Observer {
     fn at_time(&mut self, _target: f64, _sim: &Simulation) {}
     /// The checks, from the recorded series and snapshots.
     fn checks(&self, series: &Series) -> Vec<Check>;
+    /// The checks a run that diverged still gives: those its samples before the divergence
+    /// decide (e.g. the force at t = 0); none by default.
+    fn checks_before_divergence(&self, _series: &Series) -> Vec<Check> {
+        Vec::new()
+    }
     /// Case-specific data for the report (and for sweeps over runs), from the recorded series.
     fn extra(&self, _series: &Series) -> serde_json::Value {
         serde_json::Value::Null

@@ -5,8 +5,10 @@
 //! within 1 % of 1), hold the Laplace jump σ/R within 3 %, and have stayed one body. The square
 //! bubble runs twice: with the paper's quadratic curve fit and with a circle fit
 //! (`curve = "circle"`), so the report shows what the quadratic's curvature bias does to Δp.
-//! The paper-parameter square cases (`square-drop`, `square-bubble`) keep their own checks.
+//! The paper-parameter square cases (`square-drop`, `square-bubble`) keep their own checks;
+//! the claims' checks of a square on the paper's ladders are [`super::square::SquareClaims`]'s.
 
+use super::square::SquareClaims;
 use super::Observer;
 use crate::probes::body::{body, body_shape, pressure_jump, sigma};
 use crate::results::{Check, CheckSpec, Expect, Series};
@@ -19,6 +21,7 @@ pub struct Rounding {
     phase: u8,
     sigma: f64,
     h: f64,
+    claims: SquareClaims,
 }
 
 impl Rounding {
@@ -27,6 +30,7 @@ impl Rounding {
             phase,
             sigma: sigma(case),
             h: case.numerics.eta * case.numerics.dx,
+            claims: SquareClaims::new(case, phase),
         }
     }
 }
@@ -36,6 +40,7 @@ impl Observer for Rounding {
         [
             "circularity",
             "integrity",
+            "mixing",
             "radius",
             "pressure_jump",
             "max_speed",
@@ -46,6 +51,7 @@ impl Observer for Rounding {
     }
 
     fn sample(&mut self, sim: &Simulation) -> Vec<f64> {
+        self.claims.sample(sim);
         let b = body(sim, self.phase);
         let shape = body_shape(sim, self.phase);
         let r = b.radius();
@@ -53,6 +59,7 @@ impl Observer for Rounding {
         vec![
             shape.outline.circularity,
             shape.integrity,
+            shape.mixing,
             r,
             pressure_jump(sim, self.phase, b.centre, r, self.h),
             vmax,
@@ -74,7 +81,8 @@ impl Observer for Rounding {
         let t_end = t[n - 1];
         let r = tail(col("radius"));
         let worst_integrity = col("integrity").into_iter().fold(1.0, f64::min);
-        vec![
+        let mut out = self.claims.checks(s);
+        out.extend([
             Check::from(CheckSpec {
                 id: "circularity@end".into(),
                 metric: "contour circularity 2(πA)^½/P of the body at the end".into(),
@@ -105,6 +113,31 @@ impl Observer for Rounding {
                 source: "the body stays one body".into(),
                 basis: "the body-integrity threshold of the harness (metrics::cluster)".into(),
             }),
-        ]
+        ]);
+        out
+    }
+
+    fn snapshot_times(&self) -> Vec<f64> {
+        vec![self.claims.snapshot_time()]
+    }
+
+    fn at_time(&mut self, target: f64, sim: &Simulation) {
+        self.claims.at_time(target, sim);
+    }
+
+    fn checks_before_divergence(&self, s: &Series) -> Vec<Check> {
+        self.claims.checks_before_divergence(s)
+    }
+
+    fn extra(&self, s: &Series) -> serde_json::Value {
+        serde_json::json!({ "measures": self.claims.measured(s).to_json() })
+    }
+
+    fn save_state(&self) -> serde_json::Value {
+        self.claims.save_state()
+    }
+
+    fn load_state(&mut self, state: &serde_json::Value) {
+        self.claims.load_state(state);
     }
 }

@@ -1,7 +1,7 @@
 //! Measures of a phase's body on the current state: its centroid, area, top and boundary
-//! points ([`stats`], [`body`]), its outline and integrity ([`body_shape`],
-//! [`block_integrity`]), the pressure jump across its interface ([`pressure_jump`]), shared
-//! by the observers and the declared probes.
+//! points ([`stats`], [`body`]), its outline, integrity and mixing ([`body_shape`], from the
+//! particles' [`Contacts`]), the pressure jump across its interface ([`pressure_jump`]),
+//! shared by the observers and the declared probes.
 
 use solver::case::Case;
 use solver::particles::V2;
@@ -88,21 +88,26 @@ pub fn body(sim: &Simulation, phase: u8) -> Body {
 }
 
 /// The outline of a phase's body (contour perimeter and circularity,
-/// [`crate::metrics::contour`]) and its integrity (share of its particles in its largest
-/// connected cluster, [`crate::metrics::cluster`]).
+/// [`crate::metrics::contour`]), its integrity (share of its particles in its largest
+/// cluster of particles in contact, [`crate::metrics::cluster`]) and its mixing (share of its
+/// particles whose contacts are mostly of another phase, [`crate::metrics::mixing`]).
 pub struct BodyShape {
     /// Its C = ½ contour.
     pub outline: crate::metrics::contour::Outline,
     /// The share of its particles in its largest cluster.
     pub integrity: f64,
+    /// The share of its particles mixed into another phase.
+    pub mixing: f64,
 }
 
 /// The [`BodyShape`] of `phase` now.
 pub fn body_shape(sim: &Simulation, phase: u8) -> BodyShape {
     let member: Vec<bool> = sim.fluid.phase.iter().map(|&p| p == phase).collect();
+    let contacts = Contacts::of(sim);
     BodyShape {
         outline: outline(sim, &member),
-        integrity: integrity(sim, &member),
+        integrity: contacts.integrity(&member),
+        mixing: contacts.mixing(&member),
     }
 }
 
@@ -113,23 +118,47 @@ pub fn outline(sim: &Simulation, member: &[bool]) -> crate::metrics::contour::Ou
     crate::metrics::contour::outline(&f.pos, &vol, member)
 }
 
-/// The share of the particles `member` selects in their largest connected cluster, over the
-/// simulation's neighbour lists ([`crate::metrics::cluster`]).
-fn integrity(sim: &Simulation, member: &[bool]) -> f64 {
-    let n = sim.fluid.len();
-    let lists = sim.fluid_neighbours();
-    let pairs = (0..n).flat_map(|i| lists.get(i).iter().map(move |&j| (i, j as usize)));
-    crate::metrics::cluster::largest_cluster_share(n, member, pairs)
+/// The pairs of fluid particles in contact now (within [`crate::metrics::mixing::CONTACT`]
+/// Δx), from the simulation's neighbour lists, each pair once or twice.
+pub struct Contacts {
+    n: usize,
+    pairs: Vec<(usize, usize)>,
 }
 
-/// The share of the particles of `phase` that started in `block` in their largest connected
-/// cluster ([`crate::metrics::cluster`]): one bubble's integrity while others share its phase.
-pub fn block_integrity(sim: &Simulation, phase: u8, block: u16) -> f64 {
+impl Contacts {
+    /// The contacts of the current state.
+    pub fn of(sim: &Simulation) -> Contacts {
+        let f = &sim.fluid;
+        let lists = sim.fluid_neighbours();
+        let per = lists.periodic();
+        let reach = crate::metrics::mixing::CONTACT * sim.case.numerics.dx;
+        let pairs = (0..f.len())
+            .flat_map(|i| lists.get(i).iter().map(move |&j| (i, j as usize)))
+            .filter(|&(i, j)| per.image(f.pos[i] - f.pos[j]).norm() <= reach)
+            .collect();
+        Contacts { n: f.len(), pairs }
+    }
+
+    /// The share of the particles `member` selects in their largest cluster.
+    pub fn integrity(&self, member: &[bool]) -> f64 {
+        let pairs = self.pairs.iter().copied();
+        crate::metrics::cluster::largest_cluster_share(self.n, member, pairs)
+    }
+
+    /// The share of the particles `member` selects whose contacts are mostly non-members.
+    pub fn mixing(&self, member: &[bool]) -> f64 {
+        // A pair listed from both ends would count twice at each: take each once.
+        let once = self.pairs.iter().copied().filter(|&(i, j)| i < j);
+        crate::metrics::mixing::mixed_share(self.n, member, once)
+    }
+}
+
+/// The particles of `phase` that started in `block`.
+pub fn block_member(sim: &Simulation, phase: u8, block: u16) -> Vec<bool> {
     let f = &sim.fluid;
-    let member: Vec<bool> = (0..f.len())
+    (0..f.len())
         .map(|i| f.phase[i] == phase && f.block[i] == block)
-        .collect();
-    integrity(sim, &member)
+        .collect()
 }
 
 /// The pressure jump across the interface of a round body of `phase` centred at `c`, of

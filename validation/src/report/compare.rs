@@ -197,7 +197,8 @@ fn claims(base: &[CaseResult], new: &[CaseResult]) -> (String, String) {
                 continue;
             }
             changed += 1;
-            let case = m.levels.first().map_or("", |l| l.case.as_str());
+            let last = m.rungs.get(m.judged_at).and_then(Option::as_ref);
+            let case = last.map_or("", |l| l.case.as_str());
             let _ = writeln!(
                 text,
                 "  CHANGED {} ({case}): {was} -> {}",

@@ -44,21 +44,47 @@ fn provenance(results: &[CaseResult]) -> String {
     )
 }
 
-/// The claims' verdicts, one row each.
+/// The claims' verdicts, one row each: on the paper's scheme as written (rung 0), on the
+/// harness's scheme (each measure on the last rung that reads it), and where along the ladder
+/// the verdict changes.
 fn claims_section(claims: &[ClaimRow]) -> String {
     let mut md = String::from(
-        "## The paper's claims\n\nEach claim of Zhang et al. (2022) with its verdict: the worst \
-         of its measures' (`docs/checks.md`, \"The paper's claims\"; every measure on \
-         `claims.html`).\n\n| claim | the paper | verdict |\n|---|---|---|\n",
+        "## The paper's claims\n\nEach claim of Zhang et al. (2022) judged on every rung of its \
+         case's ladder: rung 0 is the paper's scheme as written, each next rung changes one \
+         named thing, the last is the harness's scheme (`validation/claims.toml`; \
+         `docs/checks.md`, \"The paper's claims\"; every measure on `claims.html`). A claim's \
+         verdict on a rung is the worst of its measures'; on the harness's scheme, the worst \
+         of its measures' on the last rung that reads each.\n\n\
+         | claim | where | the paper | rung 0 (as written) | harness's scheme | along the ladder |\n\
+         |---|---|---|---|---|---|\n",
     );
     for c in claims {
+        let first = c.rung_verdicts.first().map_or("not run", String::as_str);
         let _ = writeln!(
             md,
-            "| {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} |",
             c.code,
+            cell(&c.place),
             cell(&c.statement),
-            c.verdict
+            first,
+            c.verdict,
+            cell(&c.summary)
         );
+    }
+    md.push_str("\nThe ladders:\n\n");
+    let mut seen: Vec<&str> = Vec::new();
+    for c in claims {
+        if seen.contains(&c.ladder.as_str()) {
+            continue;
+        }
+        seen.push(&c.ladder);
+        let rungs: Vec<String> = c
+            .changes
+            .iter()
+            .enumerate()
+            .map(|(k, ch)| format!("{k}: {ch}"))
+            .collect();
+        let _ = writeln!(md, "- **{}**: {}", c.ladder, cell(&rungs.join("; ")));
     }
     md.push('\n');
     md

@@ -156,15 +156,24 @@ fn status_counts<'a>(cases: impl Iterator<Item = &'a CaseResult> + Clone) -> Str
 fn answer(s: &Summary, claims: &[crate::judge::claims::ClaimRow]) -> String {
     let mut h = String::from("<h2>The answer</h2>\n<ul>\n");
     if !claims.is_empty() {
-        let n = |v: &str| claims.iter().filter(|c| c.verdict == v).count();
+        let counts = |at: &dyn Fn(&crate::judge::claims::ClaimRow) -> &str| {
+            let n = |v: &str| claims.iter().filter(|c| at(c) == v).count();
+            format!(
+                "{} pass, {} fail, {} diverged, {} inconclusive, {} unresolved, {} not run",
+                n("pass"),
+                n("fail"),
+                n("diverged"),
+                n("inconclusive"),
+                n("unresolved"),
+                n("not run")
+            )
+        };
         let _ = writeln!(
             h,
-            "<li><a href=\"claims.html\">The paper's claims, one by one</a>: {} pass, {} fail, {} inconclusive, {} unresolved (of {}).</li>",
-            n("pass"),
-            n("fail"),
-            n("inconclusive"),
-            n("unresolved"),
-            claims.len()
+            "<li><a href=\"claims.html\">The paper's {} claims, one by one</a>: on the paper's scheme as written (rung 0 of each ladder) {}; on the harness's scheme (each measure on the last rung that reads it) {}.</li>",
+            claims.len(),
+            counts(&|c| c.rung_verdicts.first().map_or("not run", String::as_str)),
+            counts(&|c| c.verdict.as_str()),
         );
     }
     for (g, name) in GROUPS.iter().enumerate() {
@@ -313,12 +322,12 @@ mod tests {
         assert_eq!(group_of("hysing-tc1-medium-morris2000"), 2);
         assert_eq!(group_of("laplace-drop-zhang2022-kernel-bonet-lok1999"), 2);
         assert_eq!(group_of("hysing-tc1-convergence"), 3);
+        // A derived result is a study over resolutions, or one of the paper's cases' (the
+        // sweeps over the density ratio, case B against case A) with the paper's cases.
         for d in crate::cases::derived() {
-            assert!(
-                group_of(&d.name) == 3 || d.name.contains("-sweep"),
-                "{}",
-                d.name
-            );
+            let g = group_of(&d.name);
+            let studies = d.name.ends_with("-convergence");
+            assert!((studies && g == 3) || (!studies && g == 0), "{}", d.name);
         }
     }
 }

@@ -343,7 +343,7 @@ impl Running<'_> {
         let checks = if divergence.is_none() {
             self.observer.checks(&record.series)
         } else {
-            Vec::new()
+            self.observer.checks_before_divergence(&record.series)
         };
         let status = if divergence.is_some() {
             Status::Diverged

@@ -47,18 +47,19 @@ impl Column {
     }
 
     /// The drop the EOS gives for a run's series of a bubble's mean height `y` and mean
-    /// density `rho`: from its height at the largest mean density to its final height (the
-    /// two samples the measured drop (largest − final)/largest is taken at); NaN for an
-    /// empty series.
-    pub(super) fn expected_drop(&self, y: &[f64], rho: &[f64]) -> f64 {
-        let largest = rho
+    /// density `rho` up to the sample `end` (included): from its height at the largest mean
+    /// density to its height at `end` (the two samples the measured drop
+    /// (largest − at the end)/largest is taken at); NaN for an empty series.
+    pub(super) fn expected_drop(&self, y: &[f64], rho: &[f64], end: usize) -> f64 {
+        let upto = (end + 1).min(rho.len());
+        let largest = rho[..upto]
             .iter()
             .enumerate()
             .filter(|(_, r)| r.is_finite())
             .max_by(|a, b| a.1.total_cmp(b.1))
             .map(|(k, _)| k);
-        match (largest, y.last()) {
-            (Some(k), Some(&end)) => self.drop(y[k], end),
+        match (largest, y.get(end)) {
+            (Some(k), Some(&at)) => self.drop(y[k], at),
             _ => f64::NAN,
         }
     }
@@ -97,12 +98,13 @@ mod tests {
     }
 
     #[test]
-    fn the_expected_drop_is_taken_between_the_largest_and_the_final_sample() {
+    fn the_expected_drop_is_taken_between_the_largest_and_the_end_sample() {
         let c = paper_column();
         let y = [1.0, 1.5, 4.0, 7.0];
         let rho = [0.2, 0.21, 0.18, 0.15];
-        let d = c.expected_drop(&y, &rho);
+        let d = c.expected_drop(&y, &rho, 3);
         assert!((d - c.drop(1.5, 7.0)).abs() < 1e-15);
+        assert!((c.expected_drop(&y, &rho, 2) - c.drop(1.5, 4.0)).abs() < 1e-15);
         assert!(d > 0.0 && d < 1.0);
         // A bubble carried from 1 m to the lid of the paper's bed cannot lose more than this.
         assert!(
@@ -110,6 +112,6 @@ mod tests {
             "{}",
             c.drop(1.0, 8.0)
         );
-        assert!(c.expected_drop(&[], &[]).is_nan());
+        assert!(c.expected_drop(&[], &[], 0).is_nan());
     }
 }
