@@ -3,7 +3,8 @@
 //! `rms_to_curve` check is read from its CSV file when the case is loaded (a missing or
 //! malformed file is refused with its key before anything runs), or is an expression of t.
 
-use crate::metrics::series::{damping_rate, interp, period, rms_at};
+use crate::metrics::oscillation;
+use crate::metrics::series::{interp, rms_at};
 use crate::probes::spec::{CheckKind, DeclaredCheck};
 use crate::results::{Check, CheckSpec, Expect, Series, ToleranceKind};
 use solver::error::CaseError;
@@ -211,8 +212,8 @@ fn measure(c: &DeclaredCheck, curve: Option<&Curve>, t: &[f64], x: &[f64]) -> f6
         CheckKind::TimeOfMax => extreme(true).0,
         CheckKind::TimeOfMin => extreme(false).0,
         CheckKind::RmsToCurve => rms_to(curve.expect("validated"), &finite, c.relative),
-        CheckKind::Period => period(&finite),
-        CheckKind::DampingRate => damping_rate(&finite),
+        CheckKind::Period => oscillation::fit(&finite).map_or(f64::NAN, |f| f.period),
+        CheckKind::DampingRate => oscillation::fit(&finite).map_or(f64::NAN, |f| f.damping_rate),
     }
 }
 

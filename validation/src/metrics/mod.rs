@@ -4,6 +4,7 @@
 pub mod cluster;
 pub mod contour;
 pub mod mixing;
+pub mod oscillation;
 pub mod plateau;
 pub mod series;
 pub mod statistics;
