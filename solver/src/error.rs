@@ -72,6 +72,18 @@ pub enum DivergenceReason {
         /// Position found, m.
         y: f64,
     },
+    /// The wall guard moved more than `health.guard_rate` of the particles back inside per
+    /// step over its window: the flow is blowing up against the walls.
+    WallGuard {
+        /// Particles moved back over the window.
+        moved: usize,
+        /// Steps in the window.
+        steps: usize,
+        /// The share of the particles per step.
+        share: f64,
+        /// The allowed share.
+        limit: f64,
+    },
     /// The adaptive step fell below the configured minimum.
     TimeStepCollapsed {
         /// Step proposed, s.
@@ -91,6 +103,17 @@ impl fmt::Display for DivergenceReason {
             DivergenceReason::LeftDomain { x, y } => {
                 write!(f, "left the domain at ({x:.6e}, {y:.6e}) m")
             }
+            DivergenceReason::WallGuard {
+                moved,
+                steps,
+                share,
+                limit,
+            } => write!(
+                f,
+                "the wall guard moved {moved} particles back inside over the last {steps} steps ({:.2} % of the particles per step, above {:.2} %): the flow is blowing up against the walls",
+                100.0 * share,
+                100.0 * limit
+            ),
             DivergenceReason::TimeStepCollapsed { dt, min } => {
                 write!(f, "time step {dt:.3e} s fell below the minimum {min:.3e} s")
             }

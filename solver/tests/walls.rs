@@ -41,6 +41,35 @@ domain_margin = 0.05
     Case::from_toml_str(&text, "jet.toml", &[]).expect("valid case")
 }
 
+/// The guard's rate as a health measure: the same jet stopped once the guard moves more
+/// than a set share of the particles per step over its window, with that reason.
+#[test]
+fn a_run_that_needs_the_guard_too_often_stops_and_says_why() {
+    let mut case = jet("free_slip", "symplectic", 8.0, true);
+    case.health.guard_rate = 0.002;
+    let mut sim = Simulation::new(&case).unwrap();
+    let err = loop {
+        match sim.step() {
+            Ok(_) if sim.time < case.time.end => {}
+            Ok(_) => panic!(
+                "the jet ran to its end: {} guard events",
+                sim.guard_events()
+            ),
+            Err(e) => break e,
+        }
+    };
+    assert!(
+        matches!(
+            err.reason,
+            solver::error::DivergenceReason::WallGuard { limit, share, .. } if limit == 0.002 && share > limit
+        ),
+        "{err}"
+    );
+    assert!(err.to_string().contains("wall guard moved"), "{err}");
+    // At the default rate the jet runs to its end (the test above).
+    assert_eq!(solver::case::Health::default().guard_rate, 0.05);
+}
+
 /// Runs the jet and returns the largest x any particle reached beyond the wall face
 /// (x = 0.4), m (negative when none passed), and how often the guard acted.
 fn fire(condition: &str, integrator: &str, speed: f64, guard: bool) -> (f64, u64) {

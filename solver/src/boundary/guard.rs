@@ -40,10 +40,11 @@ impl Faces {
     }
 }
 
-/// Mirrors back every particle beyond a walled face; returns how many were moved.
-pub fn apply(faces: &Faces, fluid: &mut Fluid) -> usize {
+/// Mirrors back every particle beyond a walled face; returns how many were moved and the
+/// index of the first of them (in the store's current order).
+pub fn apply(faces: &Faces, fluid: &mut Fluid) -> Moved {
     if faces.is_empty() {
-        return 0;
+        return Moved::default();
     }
     let ([left, right, bottom, top], depth) = (faces.0, faces.1);
     let Fluid {
@@ -51,8 +52,9 @@ pub fn apply(faces: &Faces, fluid: &mut Fluid) -> usize {
     } = fluid;
     pos.par_iter_mut()
         .zip(vel.par_iter_mut().zip(vel_prev.par_iter_mut()))
+        .enumerate()
         .with_min_len(2048)
-        .map(|(x, (v, vp))| {
+        .map(|(i, (x, (v, vp)))| {
             let mut moved = 0;
             // (face, axis, whether the outside is above the face)
             for (face, axis, above) in [
@@ -74,9 +76,96 @@ pub fn apply(faces: &Faces, fluid: &mut Fluid) -> usize {
                     moved = 1;
                 }
             }
-            moved
+            Moved {
+                count: moved,
+                first: (moved > 0).then_some(i),
+            }
         })
-        .sum::<usize>()
+        .reduce(Moved::default, Moved::join)
+}
+
+/// What one pass of the guard moved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Moved {
+    /// How many particles.
+    pub count: usize,
+    /// The lowest index among them.
+    pub first: Option<usize>,
+}
+
+impl Moved {
+    /// Both passes' particles together.
+    pub fn join(self, other: Moved) -> Moved {
+        let first = match (self.first, other.first) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        Moved {
+            count: self.count + other.count,
+            first,
+        }
+    }
+}
+
+/// The steps over which the guard's rate is taken.
+pub const RATE_WINDOW: usize = 100;
+
+/// The guard's rate over the last [`RATE_WINDOW`] steps: a run whose walls need the guard
+/// for more than `health.guard_rate` of its particles per step is blowing up against them
+/// and is stopped, naming the last particle the guard moved. A resumed run starts the window
+/// afresh.
+#[derive(Debug, Clone)]
+pub struct Rate {
+    /// Moves per step, a ring over the last `len` steps (no allocation while stepping).
+    window: [usize; RATE_WINDOW],
+    next: usize,
+    len: usize,
+    sum: usize,
+    last_particle: Option<usize>,
+}
+
+impl Default for Rate {
+    fn default() -> Self {
+        Rate {
+            window: [0; RATE_WINDOW],
+            next: 0,
+            len: 0,
+            sum: 0,
+            last_particle: None,
+        }
+    }
+}
+
+impl Rate {
+    /// Records one step's moves.
+    pub fn record(&mut self, moved: Moved) {
+        if self.len == RATE_WINDOW {
+            self.sum -= self.window[self.next];
+        } else {
+            self.len += 1;
+        }
+        self.window[self.next] = moved.count;
+        self.sum += moved.count;
+        self.next = (self.next + 1) % RATE_WINDOW;
+        if moved.first.is_some() {
+            self.last_particle = moved.first;
+        }
+    }
+
+    /// The moves per step over the window, as a share of `n` particles.
+    pub fn share(&self, n: usize) -> f64 {
+        self.sum as f64 / (self.len.max(1) * n.max(1)) as f64
+    }
+
+    /// The index of the last particle moved (in the store's order at that step).
+    pub fn last_particle(&self) -> Option<usize> {
+        self.last_particle
+    }
+
+    /// The moves over the window and its length in steps.
+    pub fn moves(&self) -> (usize, usize) {
+        (self.sum, self.len)
+    }
 }
 
 #[cfg(test)]
@@ -96,7 +185,13 @@ mod tests {
             f.vel_prev.push(v);
         }
         let faces = Faces([Some(0.0), Some(1.0), Some(0.0), None], 0.05);
-        assert_eq!(apply(&faces, &mut f), 1);
+        assert_eq!(
+            apply(&faces, &mut f),
+            Moved {
+                count: 1,
+                first: Some(0)
+            }
+        );
         assert!((f.pos[0] - V2::new(0.98, 0.5)).norm() < 1e-12);
         assert_eq!(f.vel[0], V2::new(0.0, 1.0));
         assert_eq!(f.vel_prev[0], V2::new(0.0, 1.0));
@@ -104,7 +199,26 @@ mod tests {
         assert_eq!(f.vel[1], V2::new(3.0, 1.0));
         // Deeper than the guard depth: through the wall in one step, left for the health check.
         f.pos[0] = V2::new(1.2, 0.5);
-        assert_eq!(apply(&faces, &mut f), 0);
+        assert_eq!(apply(&faces, &mut f).count, 0);
         assert_eq!(f.pos[0], V2::new(1.2, 0.5));
+    }
+
+    #[test]
+    fn the_rate_is_taken_over_the_last_window_of_steps() {
+        let mut r = Rate::default();
+        let one = Moved {
+            count: 2,
+            first: Some(7),
+        };
+        for _ in 0..RATE_WINDOW {
+            r.record(one);
+        }
+        assert_eq!(r.moves(), (2 * RATE_WINDOW, RATE_WINDOW));
+        assert!((r.share(100) - 0.02).abs() < 1e-15);
+        for _ in 0..RATE_WINDOW {
+            r.record(Moved::default());
+        }
+        assert_eq!(r.moves(), (0, RATE_WINDOW));
+        assert_eq!(r.last_particle(), Some(7));
     }
 }

@@ -74,7 +74,7 @@ impl Default for Walls {
             free_slip_sides: Vec::new(),
             layers: None,
             clamp_negative_pressure: true,
-            guard: false,
+            guard: true,
             velocity: std::collections::BTreeMap::new(),
         }
     }
@@ -152,11 +152,10 @@ pub struct Walls {
     #[serde(default = "default_true")]
     pub clamp_negative_pressure: bool,
     /// Mirror back a fluid particle that passed the face of a walled side by at most Δx/2
-    /// (the `boundary::guard` module); it acts only on a particle the walls did not stop. Off by
-    /// default: a run that has blown up then goes on with particles held at the walls
-    /// instead of stopping when one leaves (measured: the quick square-bubble runs took
-    /// 10-30 times as many steps to diverge).
-    #[serde(default)]
+    /// (the `boundary::guard` module); it acts only on a particle the walls did not stop. On
+    /// by default; a run that needs it for more than `health.guard_rate` of its particles
+    /// per step is stopped as blowing up against the walls.
+    #[serde(default = "default_true")]
     pub guard: bool,
     /// Velocity of the wall on a side, [u, v] in m/s (`velocity = { top = [1.0, 0.0] }`);
     /// sides not listed are at rest. The wall particles keep their places and carry the
@@ -400,6 +399,17 @@ pub struct Health {
     /// Extra margin around the domain box before a particle counts as having left it, m.
     #[serde(default)]
     pub domain_margin: f64,
+    /// The largest share of the fluid particles the wall guard may move back per step,
+    /// averaged over the last 100 steps, before the run is stopped as blowing up against the
+    /// walls (`boundary::guard::Rate`). Dimensionless. The default, 5 %, is five times the
+    /// largest rate of the harshest flow the walls are tested with (a jet at Mach 0.4 on a
+    /// free-slip wall, symplectic: 1.03 %; `solver/tests/walls.rs`).
+    #[serde(default = "default_guard_rate")]
+    pub guard_rate: f64,
+}
+
+fn default_guard_rate() -> f64 {
+    0.05
 }
 
 fn default_band() -> f64 {
@@ -411,6 +421,7 @@ impl Default for Health {
         Health {
             density_band: default_band(),
             domain_margin: 0.0,
+            guard_rate: default_guard_rate(),
         }
     }
 }

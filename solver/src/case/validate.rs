@@ -32,6 +32,7 @@ impl Case {
         self.check_physics(file)?;
         self.check_initial(file)?;
         positive(file, "health.density_band", self.health.density_band)?;
+        positive(file, "health.guard_rate", self.health.guard_rate)?;
         non_negative(file, "health.domain_margin", self.health.domain_margin)
     }
 

@@ -294,7 +294,7 @@ fn surface_stage<K: crate::kernel::Kernel>(
     nb: &Neighbours,
     walls: &WallParticles,
     state: &mut SurfaceState,
-    scratch: &mut zhang2022::Scratch,
+    scratch: &mut surface::Scratch,
 ) {
     match model {
         None => {}
@@ -302,7 +302,7 @@ fn surface_stage<K: crate::kernel::Kernel>(
             p,
             &neighbourhood(s, fluid, &derived.volume, nb, walls),
             state,
-            scratch,
+            &mut scratch.zhang2022,
         ),
         Some(SurfaceTension::Morris2000(p)) => {
             surface::morris2000::compute::<K>(p, fluid, &nb.fluid, state)
@@ -310,5 +310,8 @@ fn surface_stage<K: crate::kernel::Kernel>(
         Some(SurfaceTension::Adami2010(p)) => {
             surface::adami2010::compute::<K>(p, fluid, &nb.fluid, state)
         }
+    }
+    if model.is_some_and(|m| m.momentum() == surface::momentum::Momentum::Conserved) {
+        surface::momentum::conserve(fluid, &nb.fluid, state, &mut scratch.momentum);
     }
 }

@@ -53,7 +53,7 @@ use crate::neighbours::scatter::BlockScatter;
 use crate::neighbours::ChunkedLists;
 use crate::particles::{Fluid, PermuteScratch, Sym2, WallParticles, V2};
 use crate::setup;
-use crate::surface::{zhang2022, SurfaceState};
+use crate::surface::SurfaceState;
 use crate::timestep::{self, DtLimits, StateExtremes};
 use evaluate::shift_of;
 use search::Neighbours;
@@ -125,7 +125,7 @@ pub struct Simulation {
     pub derived: Derived,
     /// Interface flags, curvature, normals and surface-tension accelerations of this step.
     pub surface: SurfaceState,
-    surface_scratch: zhang2022::Scratch,
+    surface_scratch: crate::surface::Scratch,
     shifting_scratch: regularisation::Scratch,
     transport_scratch: regularisation::transport_velocity::Scratch,
     /// The step the next evaluation's rates are for, s: the transport velocity's ṽ − v
@@ -140,6 +140,10 @@ pub struct Simulation {
     stage: StageSeconds,
     /// How many times the wall guard moved a particle back inside.
     guard_events: u64,
+    /// What the guard moved in the current step.
+    guard_step: crate::boundary::guard::Moved,
+    /// The guard's rate over its window of steps.
+    guard_rate: crate::boundary::guard::Rate,
     /// The time-step extremes of the current state, from the health check that ended the last
     /// step (cleared whenever the derivatives are recomputed).
     next_extremes: Option<StateExtremes>,
@@ -184,7 +188,7 @@ impl Simulation {
             last_dt: 0.0,
             derived: Derived::default(),
             surface: SurfaceState::default(),
-            surface_scratch: zhang2022::Scratch::default(),
+            surface_scratch: crate::surface::Scratch::default(),
             shifting_scratch: regularisation::Scratch::default(),
             transport_scratch: Default::default(),
             evaluation_dt: 0.0,
@@ -194,6 +198,8 @@ impl Simulation {
             strain_sums: BlockScatter::default(),
             stage: StageSeconds::default(),
             guard_events: 0,
+            guard_step: Default::default(),
+            guard_rate: Default::default(),
             next_extremes: None,
             projection_divergence: Vec::new(),
         };
@@ -241,7 +247,12 @@ impl Simulation {
         // The health check and the next step's limits in one pass over the particles.
         let (bad, ext) = self.scan();
         self.next_extremes = Some(ext);
-        let health = if bad { self.check_health() } else { Ok(()) };
+        self.guard_rate.record(std::mem::take(&mut self.guard_step));
+        let health = if bad {
+            self.check_health()
+        } else {
+            self.check_guard_rate()
+        };
         self.stage.limits_and_health += t0.elapsed().as_secs_f64();
         health?;
         Ok(StepInfo {
@@ -296,7 +307,8 @@ impl Simulation {
                 .for_each(|x| *x = per.wrap(*x));
         }
         let moved = crate::boundary::guard::apply(&self.settings.guard_faces, &mut self.fluid);
-        self.guard_events += moved as u64;
+        self.guard_events += moved.count as u64;
+        self.guard_step = self.guard_step.join(moved);
     }
 
     /// How many times the wall guard has moved a particle back inside a walled face
@@ -326,6 +338,29 @@ impl Simulation {
         );
         ext.viscous *= s.viscous_wall_factor;
         (bad, ext)
+    }
+
+    /// Stops a run whose walls needed the guard for more than `health.guard_rate` of its
+    /// particles per step over the guard's window.
+    fn check_guard_rate(&self) -> Result<(), Diverged> {
+        let r = &self.guard_rate;
+        let share = r.share(self.fluid.len());
+        if share <= self.settings.guard_rate {
+            return Ok(());
+        }
+        let (moved, steps) = r.moves();
+        let i = r.last_particle().unwrap_or(0);
+        Err(Diverged {
+            step: self.step,
+            time: self.time,
+            particle: self.fluid.id.get(i).copied().unwrap_or(0),
+            reason: DivergenceReason::WallGuard {
+                moved,
+                steps,
+                share,
+                limit: self.settings.guard_rate,
+            },
+        })
     }
 
     fn check_health(&self) -> Result<(), Diverged> {

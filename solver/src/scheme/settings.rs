@@ -89,6 +89,9 @@ pub struct Settings {
     pub clamp_negative_pressure: bool,
     /// The walled faces the guard keeps particles inside (empty when the guard is off).
     pub guard_faces: crate::boundary::guard::Faces,
+    /// The largest share of the particles the guard may move back per step, averaged over
+    /// its window, before the run is stopped (`health.guard_rate`).
+    pub guard_rate: f64,
     /// The domain box widened by the health margin: [x_min, x_max, y_min, y_max], m.
     pub health_box: [f64; 4],
     /// Corners of the box the cell grids cover (the domain, its wall layers and a margin), m.
@@ -202,6 +205,7 @@ impl Settings {
             } else {
                 crate::boundary::guard::Faces::default()
             },
+            guard_rate: case.health.guard_rate,
             health_box: [
                 if axes[0] {
                     f64::NEG_INFINITY

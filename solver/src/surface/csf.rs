@@ -44,6 +44,9 @@ pub struct Params {
     /// ε of the normal filter |∇C| > ε/h (Morris 2000 uses 0.01), dimensionless.
     #[serde(default = "eps")]
     pub threshold: f64,
+    /// Whether each interface's net force is removed ([`super::momentum`]).
+    #[serde(default)]
+    pub momentum: super::momentum::Momentum,
 }
 
 impl Params {

@@ -8,10 +8,12 @@
 //!
 //! Every model fills a [`SurfaceState`]: for each fluid particle its interface flag, the
 //! curvature κ (1/m), the unit normal n and the surface-tension acceleration f_S/ρ (m/s²),
-//! which the momentum equation adds (Eq. 4).
+//! which the momentum equation adds (Eq. 4). Each interface's net force is then removed
+//! ([`momentum`]) unless the case keeps the model's force as computed.
 
 pub mod adami2010;
 pub mod csf;
+pub mod momentum;
 pub mod morris2000;
 pub mod zhang2022;
 
@@ -40,6 +42,15 @@ impl SurfaceTension {
         }
     }
 
+    /// Whether the model's force keeps momentum ([`momentum`]).
+    pub fn momentum(&self) -> momentum::Momentum {
+        match self {
+            SurfaceTension::Zhang2022(p) => p.momentum,
+            SurfaceTension::Morris2000(p) => p.momentum,
+            SurfaceTension::Adami2010(p) => p.momentum,
+        }
+    }
+
     /// Model name.
     pub fn name(&self) -> &'static str {
         match self {
@@ -48,6 +59,15 @@ impl SurfaceTension {
             SurfaceTension::Adami2010(_) => "adami2010",
         }
     }
+}
+
+/// Buffers the surface-tension stage reuses between steps (no allocation while stepping).
+#[derive(Debug, Clone, Default)]
+pub struct Scratch {
+    /// The zhang2022 model's.
+    pub zhang2022: zhang2022::Scratch,
+    /// The momentum correction's.
+    pub momentum: momentum::Scratch,
 }
 
 /// Interface classification of a particle.

@@ -203,6 +203,9 @@ pub struct Params {
     /// Section 2.2).
     #[serde(default = "yes")]
     pub smooth_curvature: bool,
+    /// Whether each interface's net force is removed ([`super::momentum`]).
+    #[serde(default)]
+    pub momentum: super::momentum::Momentum,
 }
 
 impl Params {
